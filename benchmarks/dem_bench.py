@@ -5,7 +5,8 @@
 Case (a) runs alternately in plugcal and LIGGGHTS (Debian package `liggghts`, generated deck,
 `benchmarks/liggghts/run_liggghts.py`) on `benchmarks/data/pack_4000.csv`, so both see the same
 machine load; the ratio of medians is reported. Then case (b) (bonded, cone indentation) and
-the 1k–32k scaling of case (a) in plugcal alone.
+the 1k–32k scaling of case (a) in plugcal alone. ``--only-case-b --threads 1 2`` times case
+(b) alone, alternating the thread counts of the bond pass.
 """
 
 from __future__ import annotations
@@ -35,11 +36,22 @@ def main(argv=None):
     ap.add_argument("--no-liggghts", action="store_true")
     ap.add_argument("--scaling-steps", type=int, default=4000)
     ap.add_argument("--only-scaling", action="store_true", help="skip cases (a) and (b)")
+    ap.add_argument("--only-case-b", action="store_true", help="case (b) alone")
+    ap.add_argument("--threads", type=int, nargs="+", default=[1], help="case (b): bond-pass threads")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
     xr = pd.read_csv(args.pack)[["x", "y", "z", "r"]].to_numpy(float)
     ours, theirs = [], []
     out = {}
+    if args.only_case_b:
+        runs = [bench.case_b(xr, args.steps // 2, threads=t) for _ in range(args.repeat) for t in args.threads]
+        out["case_b"] = {f"threads_{t}": {"runs": [r for r in runs if r["threads"] == t],
+                                          "median_particle_steps_per_s": statistics.median(
+                                              r["particle_steps_per_s"] for r in runs if r["threads"] == t)}
+                         for t in args.threads}
+        print(json.dumps({k: v["median_particle_steps_per_s"] for k, v in out["case_b"].items()}), flush=True)
+        atomic_write_json(args.out, out)
+        return
     if args.only_scaling:
         args.repeat = 0
     for k in range(args.repeat):

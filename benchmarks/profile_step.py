@@ -1,10 +1,11 @@
 """Where a bonded puncture step spends its time: forces, bonds, contacts + walls.
 
-    .venv/bin/python benchmarks/profile_step.py [--config config/config.yaml] [--seed 20230617]
+    .venv/bin/python benchmarks/profile_step.py [--config config/config.yaml] [--seed 20230617] [--threads 1]
 
 Generates the config's block, bonds it at the paper's optimum (X1 = 1.6 mm), removes the
 mould, and times (median of 200 calls each) the full force evaluation, the bond kernel alone,
-and the contact + wall part alone, then one full velocity-Verlet step.
+and the contact + wall part alone, then one full velocity-Verlet step. ``--threads`` is the
+scene's ``options.threads`` (the bond update pass; everything else is serial).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ import statistics
 import sys
 import time
 from pathlib import Path
+
+import numba
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
@@ -40,6 +43,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=str(ROOT / "config/config.yaml"))
     ap.add_argument("--seed", type=int, default=20230617)
+    ap.add_argument("--threads", type=int, default=1)
     args = ap.parse_args(argv)
     cfg = read_yaml(args.config)
     mats = materials_from_config(cfg)
@@ -47,6 +51,8 @@ def main(argv=None):
     bonds = BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3)
     s = Simulation(block_scene(block.x, block.r, block.spec, *mats, duration=0.0, contact_radius=1.6e-3,
                                bonds=bonds, dt=1e-5))
+    s.scene.options.threads = args.threads
+    numba.set_num_threads(args.threads)
     s.form_bonds()
     s.set_wall_active("mould", False)
     s.run(duration=1e-3)
@@ -54,13 +60,14 @@ def main(argv=None):
     def forces(nb):
         return lambda: compute_forces(
             s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
-            s._pi, s._pj, s._psh, nb, s._bi, s._bj, s._bstate, s._bintact, s._bparams, s._invI, s._wkind,
+            s._pi, s._pj, s._psh, nb, s._bi, s._bj, s._bstate, s._bintact, s._bwork, s._bparams, s._invI,
+            s._wkind,
             s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref, s._cp, s._ck, s._csh,
             s._wforce, s._wtorque, s.dt, False, 5.0, s._info)
 
     def bonds_only():
         return bond_forces(s._nb, s._bi, s._bj, s._bstate, s._bintact, s._bparams, s._pos, s._vel, s._omg,
-                           s._rad, s._invm, s._invI, s._frc, s._trq, s.dt)
+                           s._rad, s._invm, s._invI, s._frc, s._trq, s.dt, s._bwork)
 
     full = _median_us(forces(s._nb))
     b = _median_us(bonds_only)

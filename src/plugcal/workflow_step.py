@@ -1,8 +1,7 @@
 """Glue between Snakemake's ``snakemake`` object and :mod:`plugcal.pipeline`.
 
-Each workflow script calls one function here. It sends all output to the rule's log,
-sets numba's thread count from the rule's ``threads`` (Snakemake does not set
-``NUMBA_NUM_THREADS``), and turns a :class:`PlugcalError` into a one-line log message and a
+Each workflow script calls one function here. It sends all output to the rule's log
+and turns a :class:`PlugcalError` into a one-line log message and a
 non-zero exit instead of a traceback.
 """
 
@@ -37,15 +36,6 @@ def logged(smk):
             raise SystemExit(1) from None
 
 
-def _set_threads(smk):
-    try:
-        import numba
-
-        numba.set_num_threads(max(1, min(int(smk.threads), numba.config.NUMBA_NUM_THREADS)))
-    except Exception:  # pragma: no cover - numba absent or threads unset
-        pass
-
-
 def compile_kernels(smk):
     """Compile (or load from cache) every kernel once: a tiny bonded puncture."""
     with logged(smk) as say:
@@ -59,7 +49,6 @@ def compile_kernels(smk):
 
 def generate_block(smk):
     with logged(smk) as say:
-        _set_threads(smk)
         from .io import atomic_write_json
         from .specimen.block import generate_block as gen
         from .specimen.setup import block_spec_from_config, materials_from_config
@@ -73,7 +62,6 @@ def generate_block(smk):
 
 def dem_puncture(smk):
     with logged(smk) as say:
-        _set_threads(smk)
         from .io import read_yaml
         from .specimen.block import Block
         from .specimen.puncture import BondParams

@@ -38,7 +38,7 @@ def test_spinning_pair_keeps_length():
         d = np.linalg.norm(x[1] - x[0])
         assert abs(d - d0) < 3 * stretch, dt
         # the stored normal force is consistent with the stretch (tension = negative)
-        fn = sim._bstate[0, FN]
+        fn = sim._bstate[FN, 0]
         assert abs(fn + 7.3e6 * math.pi * 1.813e-3**2 * (d - d0)) < 0.05 * abs(fn) + 1e-9
 
 
@@ -78,12 +78,12 @@ def test_damping_between_two_fixed_particles_is_not_a_zero_division():
 def test_bond_loads_are_equal_and_opposite():
     """Newton's third law for one bond under a general motion (forces and moments about
     the origin sum to zero)."""
-    from plugcal.dem.bond import BOND_STATE_WIDTH
+    from plugcal.dem.bond import bond_arrays
 
     rng = np.random.default_rng(3)
     params = V._bond_params(zeta=0.3)
     pos = np.array([[0.0, 0.0, 0.0], [2.2e-3, 0.3e-3, -0.1e-3]])
-    state = np.zeros((1, BOND_STATE_WIDTH))
+    state, work = bond_arrays(1)
     intact = np.ones(1, np.bool_)
     for _ in range(50):
         vel = rng.normal(0, 1e-3, (2, 3))
@@ -92,7 +92,7 @@ def test_bond_loads_are_equal_and_opposite():
         trq = np.zeros((2, 3))
         pos = pos + 1e-5 * vel
         bond_forces(1, np.array([0]), np.array([1]), state, intact, params, pos, vel, omg,
-                    np.array([1e-3, 0.9e-3]), np.ones(2), np.ones(2), frc, trq, 1e-5)
+                    np.array([1e-3, 0.9e-3]), np.ones(2), np.ones(2), frc, trq, 1e-5, work)
         f_scale = np.abs(frc).max()
         assert np.abs(frc.sum(0)).max() <= 1e-14 * f_scale
         ang = trq.sum(0) + np.cross(pos, frc).sum(0)

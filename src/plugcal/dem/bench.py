@@ -23,7 +23,7 @@ def _materials():
     return materials_from_config({})
 
 
-def pack_scene(xr, dt, bonds=None, cone=False, box=(BOX, BOX)):
+def pack_scene(xr, dt, bonds=None, cone=False, box=(BOX, BOX), threads=1):
     """Scene of a pack (N×4 array x, y, z, r) in an open steel box, optionally bonded/indented."""
     from .model import Cone, Options, Output, Particles, Plane, Scene
 
@@ -44,7 +44,7 @@ def pack_scene(xr, dt, bonds=None, cone=False, box=(BOX, BOX)):
                  particles=Particles(x=xr[:, :3], r=xr[:, 3], material="substrate",
                                      contact_radius=1.6e-3 if bonds else None),
                  walls=walls, bonds=bonds, dt=dt, domain=domain,
-                 options=Options(max_overlap_fraction=5.0, lost_particles="remove"),
+                 options=Options(max_overlap_fraction=5.0, lost_particles="remove", threads=threads),
                  output=Output(interval=100 * dt))
 
 
@@ -75,14 +75,15 @@ def case_a(xr, steps=20000):
     return _time(Simulation(pack_scene(xr, 2e-5)), steps)
 
 
-def case_b(xr, steps=20000):
-    """The bonded pack indented by the cone at 30 mm/s, dt = 1e-5 s."""
+def case_b(xr, steps=20000, threads=1):
+    """The bonded pack indented by the cone at 30 mm/s, dt = 1e-5 s (``threads``: bond pass)."""
     from .model import BondModel
     from .simulation import Simulation
 
     bonds = BondModel(normal_stiffness=7.3e6, tangential_stiffness=6.775e6, critical_normal_stress=2600.0,
                       critical_tangential_stress=2600.0, radius=1.813e-3)
-    return _time(Simulation(pack_scene(xr, 1e-5, bonds=bonds, cone=True)), steps)
+    return dict(_time(Simulation(pack_scene(xr, 1e-5, bonds=bonds, cone=True, threads=threads)), steps),
+                threads=threads)
 
 
 def scaling(xr, steps=4000, tiles=((1, 1), (2, 1), (2, 2), (4, 2))):

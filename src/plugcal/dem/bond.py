@@ -22,19 +22,43 @@ Breakage (checked after the update, on the undamped loads):
 
 Optional viscous bond damping (EDEM has none; default 0): a force/moment −2ζ√(m* K) v
 added to the *output* only, never to the stored elastic loads.
+
+Implementation: two passes, so that the arithmetic runs four bonds at a time (AVX2).
+
+1. :func:`update_bonds` is a ``prange`` loop in which every bond reads its particles'
+   kinematics and writes only its own slots (its history and its loads, in the scratch
+   array ``work``). Numba outlines a ``prange`` body with its array arguments marked
+   non-aliasing, which is what lets LLVM vectorise it (gathers, packed square roots);
+   the same loop in an ordinary ``@njit`` function stays scalar because LLVM cannot
+   bound the indirectly indexed reads against the stores. The body is branch-free
+   (breakage is a 0/1 factor) and the arrays are structure-of-arrays
+   (``state[k, b]``, ``work[k, b]``): both are needed for the vectoriser. With
+   ``numba.set_num_threads(n)`` the pass runs on n threads.
+2. :func:`bond_forces` then adds the loads to the particles in one serial sweep (no
+   write races; bonds sorted by *i*, so the reaction on *i* is summed in registers).
+
+Every bond is computed by the same arithmetic whatever the thread count, but a bond
+that falls in the scalar remainder of a thread's chunk may differ from its vectorised
+value in the last bit (fused multiply–add contraction); runs are bitwise reproducible
+for the same inputs and thread count.
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit
+import numpy as np
+from numba import njit, prange
 
-from .settings import JIT
+from .settings import CACHE, JIT
 
-# layout of one row of the bond state array
+# rows of the bond state array state[k, b] (the elastic loads carried between steps)
 FN, FTX, FTY, FTZ, MN, MTX, MTY, MTZ = range(8)
 BOND_STATE_WIDTH = 8
+# rows of the per-step scratch array work[k, b]: force on j, moment on j, moment on i
+# (the force on i is minus the force on j) and 1.0 if the bond broke in this step
+W_FX, W_FY, W_FZ, W_MJX, W_MJY, W_MJZ, W_MIX, W_MIY, W_MIZ, W_BROKE = range(10)
+BOND_WORK_WIDTH = 10
 
 # layout of the bond parameter vector
 (P_KN, P_KT, P_KTW, P_KB, P_AREA, P_POLAR, P_RB, P_SIGC, P_TAUC, P_MODE,
@@ -64,8 +88,6 @@ def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_nor
     numpy.ndarray
         Float64 vector indexed by the ``P_*`` constants.
     """
-    import numpy as np
-
     area = math.pi * radius**2
     polar = 0.5 * math.pi * radius**4
     p = np.zeros(BOND_PARAM_WIDTH)
@@ -83,25 +105,38 @@ def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_nor
     return p
 
 
-@njit(inline="always", **JIT, cache=False)
-def _add_load(frc, trq, k, fx, fy, fz, tx, ty, tz):
-    frc[k, 0] += fx
-    frc[k, 1] += fy
-    frc[k, 2] += fz
-    trq[k, 0] += tx
-    trq[k, 1] += ty
-    trq[k, 2] += tz
+def bond_arrays(nbonds):
+    """Zeroed ``(state, work)`` arrays for ``nbonds`` bonds (layouts: ``BOND_*_WIDTH``)."""
+    return np.zeros((BOND_STATE_WIDTH, nbonds)), np.zeros((BOND_WORK_WIDTH, nbonds))
 
 
-@njit(**JIT, cache=False)
-def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm, invI,
-                frc, trq, dt):
-    """Update every intact bond by one step and add its loads to ``frc``/``trq``.
+@njit(parallel=True, cache=CACHE, **JIT)
+def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm, invI, dt,
+                 work):
+    """Advance every bond's loads by one step; write each bond's particle loads to ``work``.
 
-    Returns
-    -------
-    int
-        Number of bonds that broke during this step.
+    Parameters
+    ----------
+    nbonds : int
+        Number of bonds (columns of ``state`` and ``work`` in use).
+    bi, bj : int arrays
+        Bonded particles (sorted by ``bi``).
+    state : (8, nbonds) float array
+        Elastic loads on particle *j* [N, N·m]; updated in place, zeroed when a bond breaks.
+    alive : (nbonds,) uint8 array
+        1 for an intact bond; set to 0 when it breaks (the ``intact`` flags as bytes).
+    params : float array
+        From :func:`bond_parameters`.
+    pos, vel, omg : (N, 3) float arrays
+        Positions [m] (end of step), velocities [m/s] and spins [rad/s] (mid-step).
+    rad : (N,) float array
+        Physical radii [m]; 0 marks a particle removed from the domain.
+    invm, invI : (N,) float arrays
+        Inverse masses [1/kg] and moments of inertia [1/(kg m²)] (bond damping only).
+    dt : float
+        Time step [s].
+    work : (10, nbonds) float array
+        Output, rows ``W_*``: zero loads for a bond that is (or just became) broken.
     """
     kn = params[P_KN]
     kt = params[P_KT]
@@ -112,30 +147,13 @@ def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm,
     rb = params[P_RB]
     sigc = params[P_SIGC]
     tauc = params[P_TAUC]
-    absolute = params[P_MODE] > 0.5
+    absolute = 1.0 if params[P_MODE] > 0.5 else 0.0
     zeta = params[P_ZETA]
-    broken = 0
-    # The loads on particle i are summed in registers over its consecutive bonds (bond
-    # lists come sorted by i from the neighbour search) and stored once per particle.
-    cur = -1
-    fix = fiy = fiz = tix = tiy = tiz = 0.0
-    for b in range(nbonds):
-        if not intact[b]:
-            continue
+    for b in prange(nbonds):
         i = bi[b]
         j = bj[b]
-        if i != cur:
-            if cur >= 0:
-                _add_load(frc, trq, cur, fix, fiy, fiz, tix, tiy, tiz)
-            cur = i
-            fix = fiy = fiz = tix = tiy = tiz = 0.0
-        if rad[i] == 0.0 or rad[j] == 0.0:
-            # a particle removed from the domain takes its bonds with it
-            intact[b] = False
-            broken += 1
-            for k in range(8):
-                state[b, k] = 0.0
-            continue
+        ri = rad[i]
+        rj = rad[j]
         dx = pos[j, 0] - pos[i, 0]
         dy = pos[j, 1] - pos[i, 1]
         dz = pos[j, 2] - pos[i, 2]
@@ -144,25 +162,28 @@ def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm,
         nx = dx * inv_d
         ny = dy * inv_d
         nz = dz * inv_d
-        li = d * rad[i] / (rad[i] + rad[j])
+        li = d * ri / (ri + rj)
         lj = d - li
+        oix = omg[i, 0]
+        oiy = omg[i, 1]
+        oiz = omg[i, 2]
+        ojx = omg[j, 0]
+        ojy = omg[j, 1]
+        ojz = omg[j, 2]
+        dvx = vel[j, 0] - vel[i, 0]
+        dvy = vel[j, 1] - vel[i, 1]
+        dvz = vel[j, 2] - vel[i, 2]
         # contact-point velocity of j relative to i: (vj - lj wj x n) - (vi + li wi x n)
-        cix = omg[i, 1] * nz - omg[i, 2] * ny
-        ciy = omg[i, 2] * nx - omg[i, 0] * nz
-        ciz = omg[i, 0] * ny - omg[i, 1] * nx
-        cjx = omg[j, 1] * nz - omg[j, 2] * ny
-        cjy = omg[j, 2] * nx - omg[j, 0] * nz
-        cjz = omg[j, 0] * ny - omg[j, 1] * nx
-        vrx = vel[j, 0] - lj * cjx - vel[i, 0] - li * cix
-        vry = vel[j, 1] - lj * cjy - vel[i, 1] - li * ciy
-        vrz = vel[j, 2] - lj * cjz - vel[i, 2] - li * ciz
+        vrx = dvx - lj * (ojy * nz - ojz * ny) - li * (oiy * nz - oiz * ny)
+        vry = dvy - lj * (ojz * nx - ojx * nz) - li * (oiz * nx - oix * nz)
+        vrz = dvz - lj * (ojx * ny - ojy * nx) - li * (oix * ny - oiy * nx)
         vn = vrx * nx + vry * ny + vrz * nz
         vtx = vrx - vn * nx
         vty = vry - vn * ny
         vtz = vrz - vn * nz
-        wrx = omg[j, 0] - omg[i, 0]
-        wry = omg[j, 1] - omg[i, 1]
-        wrz = omg[j, 2] - omg[i, 2]
+        wrx = ojx - oix
+        wry = ojy - oiy
+        wrz = ojz - oiz
         wn = wrx * nx + wry * ny + wrz * nz
         wtx = wrx - wn * nx
         wty = wry - wn * ny
@@ -170,16 +191,16 @@ def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm,
         # re-align the stored tangential loads with the new axis (projection onto the
         # tangent plane, as LIGGGHTS-INL/PFM do; the magnitude lost is second order in the
         # axis rotation per step), then increment
-        ftx = state[b, FTX]
-        fty = state[b, FTY]
-        ftz = state[b, FTZ]
+        ftx = state[FTX, b]
+        fty = state[FTY, b]
+        ftz = state[FTZ, b]
         s = ftx * nx + fty * ny + ftz * nz
         ftx -= s * nx
         fty -= s * ny
         ftz -= s * nz
-        mtx = state[b, MTX]
-        mty = state[b, MTY]
-        mtz = state[b, MTZ]
+        mtx = state[MTX, b]
+        mty = state[MTY, b]
+        mtz = state[MTZ, b]
         s = mtx * nx + mty * ny + mtz * nz
         mtx -= s * nx
         mty -= s * ny
@@ -193,46 +214,50 @@ def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm,
         # r_mid = r - dt/2 (v_j - v_i), d(n+1)^2 - d(n)^2 = 2 dt (v_j - v_i).r_mid, so the
         # increment vanishes exactly when the length does not change. The spin terms are
         # perpendicular to the axis and do not enter the normal rate.
-        hx = dx - 0.5 * dt * (vel[j, 0] - vel[i, 0])
-        hy = dy - 0.5 * dt * (vel[j, 1] - vel[i, 1])
-        hz = dz - 0.5 * dt * (vel[j, 2] - vel[i, 2])
+        hx = dx - 0.5 * dt * dvx
+        hy = dy - 0.5 * dt * dvy
+        hz = dz - 0.5 * dt * dvz
         hm = math.sqrt(hx * hx + hy * hy + hz * hz)
-        vn_mid = ((vel[j, 0] - vel[i, 0]) * hx + (vel[j, 1] - vel[i, 1]) * hy
-                  + (vel[j, 2] - vel[i, 2]) * hz) / hm
-        fn = state[b, FN] - kn * vn_mid * dt
+        vn_mid = (dvx * hx + dvy * hy + dvz * hz) / hm
+        fn = state[FN, b] - kn * vn_mid * dt
         ftx -= kt * vtx * dt
         fty -= kt * vty * dt
         ftz -= kt * vtz * dt
-        mn = state[b, MN] - ktw * wn * dt
+        mn = state[MN, b] - ktw * wn * dt
         mtx -= kb * wtx * dt
         mty -= kb * wty * dt
         mtz -= kb * wtz * dt
         # breakage on the elastic loads, compared squared to avoid two square roots:
         # sigma = sig_n + 2|Mt| R_B/J >= sigma_c  <=>  |Mt| >= (sigma_c - sig_n) J/(2 R_B)
         # tau = |Ft|/A + |Mn| R_B/J >= tau_c      <=>  |Ft| >= (tau_c - |Mn| R_B/J) A
-        sig_n = abs(fn) / area if absolute else -fn / area
+        # (selects, not branches, so that the loop vectorises; a bond of a particle
+        # removed from the domain (radius 0) breaks with it. A NaN fails every
+        # comparison, so it is kept and reaches the positions, where the engine reports it.)
+        sig_n = (absolute * abs(fn) - (1.0 - absolute) * fn) / area
         m_allow = (sigc - sig_n) * polar / (2.0 * rb)
         f_allow = (tauc - abs(mn) * rb / polar) * area
-        if (m_allow <= 0.0 or mtx * mtx + mty * mty + mtz * mtz >= m_allow * m_allow
-                or f_allow <= 0.0 or ftx * ftx + fty * fty + ftz * ftz >= f_allow * f_allow):
-            intact[b] = False
-            broken += 1
-            for k in range(8):
-                state[b, k] = 0.0
-            continue
-        state[b, FN] = fn
-        state[b, FTX] = ftx
-        state[b, FTY] = fty
-        state[b, FTZ] = ftz
-        state[b, MN] = mn
-        state[b, MTX] = mtx
-        state[b, MTY] = mty
-        state[b, MTZ] = mtz
-        # (a bond between two fixed particles moves nothing: skip its damping, whose
-        # effective mass 1/(0 + 0) raised ZeroDivisionError inside the kernel)
-        if zeta > 0.0 and invm[i] + invm[j] > 0.0:
-            m_star = 1.0 / (invm[i] + invm[j])
-            i_star = 1.0 / (invI[i] + invI[j])
+        breaks = ((m_allow <= 0.0) | (mtx * mtx + mty * mty + mtz * mtz >= m_allow * m_allow)
+                  | (f_allow <= 0.0) | (ftx * ftx + fty * fty + ftz * ftz >= f_allow * f_allow)
+                  | (ri * rj == 0.0))
+        was = 1.0 * alive[b]
+        keep = 0.0 if breaks else was
+        alive[b] = np.uint8(keep)
+        work[W_BROKE, b] = was - keep
+        on = keep > 0.0        # below, a broken bond's loads are selected to exact zeros
+        state[FN, b] = fn if on else 0.0
+        state[FTX, b] = ftx if on else 0.0
+        state[FTY, b] = fty if on else 0.0
+        state[FTZ, b] = ftz if on else 0.0
+        state[MN, b] = mn if on else 0.0
+        state[MTX, b] = mtx if on else 0.0
+        state[MTY, b] = mty if on else 0.0
+        state[MTZ, b] = mtz if on else 0.0
+        if zeta > 0.0:
+            # a bond between two fixed particles (1/m* = 0) moves nothing: no damping
+            sm = invm[i] + invm[j]
+            si = invI[i] + invI[j]
+            m_star = 1.0 / sm if sm > 0.0 else 0.0
+            i_star = 1.0 / si if si > 0.0 else 0.0
             cn = 2.0 * zeta * math.sqrt(m_star * kn)
             ct = 2.0 * zeta * math.sqrt(m_star * kt)
             cw = 2.0 * zeta * math.sqrt(i_star * ktw)
@@ -245,30 +270,75 @@ def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm,
             mtx -= cb * wtx
             mty -= cb * wty
             mtz -= cb * wtz
-        # load on j; the reaction on i
-        fx = fn * nx + ftx
-        fy = fn * ny + fty
-        fz = fn * nz + ftz
-        frc[j, 0] += fx
-        frc[j, 1] += fy
-        frc[j, 2] += fz
-        fix -= fx
-        fiy -= fy
-        fiz -= fz
-        # moments plus the moment of the shear force about each centre:
-        # on j the contact point is at -lj n, on i at +li n; both give -l (n x Ft)
+        # load on j (the reaction acts on i); moments plus the moment of the shear force
+        # about each centre: on j the contact point is at -lj n, on i at +li n; both give
+        # -l (n x Ft)
         nfx = ny * ftz - nz * fty
         nfy = nz * ftx - nx * ftz
         nfz = nx * fty - ny * ftx
         mx = mn * nx + mtx
         my = mn * ny + mty
         mz = mn * nz + mtz
-        trq[j, 0] += mx - lj * nfx
-        trq[j, 1] += my - lj * nfy
-        trq[j, 2] += mz - lj * nfz
-        tix += -mx - li * nfx
-        tiy += -my - li * nfy
-        tiz += -mz - li * nfz
-    if cur >= 0:
-        _add_load(frc, trq, cur, fix, fiy, fiz, tix, tiy, tiz)
-    return broken
+        work[W_FX, b] = fn * nx + ftx if on else 0.0
+        work[W_FY, b] = fn * ny + fty if on else 0.0
+        work[W_FZ, b] = fn * nz + ftz if on else 0.0
+        work[W_MJX, b] = mx - lj * nfx if on else 0.0
+        work[W_MJY, b] = my - lj * nfy if on else 0.0
+        work[W_MJZ, b] = mz - lj * nfz if on else 0.0
+        work[W_MIX, b] = -mx - li * nfx if on else 0.0
+        work[W_MIY, b] = -my - li * nfy if on else 0.0
+        work[W_MIZ, b] = -mz - li * nfz if on else 0.0
+
+
+@njit(inline="always", **JIT, cache=False)
+def _add_load(frc, trq, k, fx, fy, fz, tx, ty, tz):
+    frc[k, 0] += fx
+    frc[k, 1] += fy
+    frc[k, 2] += fz
+    trq[k, 0] += tx
+    trq[k, 1] += ty
+    trq[k, 2] += tz
+
+
+@njit(cache=CACHE, **JIT)
+def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm, invI,
+                frc, trq, dt, work):
+    """Update every intact bond by one step and add its loads to ``frc``/``trq``.
+
+    Arguments as :func:`update_bonds`, with ``intact`` the boolean flags and
+    ``frc``/``trq`` (N, 3) the force [N] and torque [N·m] accumulators.
+
+    Returns
+    -------
+    int
+        Number of bonds that broke during this step.
+    """
+    if nbonds == 0:
+        return 0
+    update_bonds(nbonds, bi, bj, state, intact.view(np.uint8), params, pos, vel, omg, rad,
+                 invm, invI, dt, work)
+    # Broken bonds carry zero loads, so the sweep needs no branch on them. The loads on
+    # particle i are summed in registers over its consecutive bonds and stored once.
+    broken = 0.0
+    cur = bi[0]
+    fix = fiy = fiz = tix = tiy = tiz = 0.0
+    for b in range(nbonds):
+        i = bi[b]
+        j = bj[b]
+        if i != cur:
+            _add_load(frc, trq, cur, fix, fiy, fiz, tix, tiy, tiz)
+            cur = i
+            fix = fiy = fiz = tix = tiy = tiz = 0.0
+        broken += work[W_BROKE, b]
+        fx = work[W_FX, b]
+        fy = work[W_FY, b]
+        fz = work[W_FZ, b]
+        _add_load(frc, trq, j, fx, fy, fz, work[W_MJX, b], work[W_MJY, b], work[W_MJZ, b])
+        fix -= fx
+        fiy -= fy
+        fiz -= fz
+        tix += work[W_MIX, b]
+        tiy += work[W_MIY, b]
+        tiz += work[W_MIZ, b]
+    _add_load(frc, trq, cur, fix, fiy, fiz, tix, tiy, tiz)
+    return int(broken)

@@ -7,7 +7,7 @@
 ``plugcal dem verify --out DIR [--case NAME ...]``
     Run the verification suite (``docs/validation.md``) and write
     ``DIR/verification.csv`` and ``DIR/verification.md``; exit status 1 if a case fails.
-``plugcal dem bench [--case a|b|scaling] [--pack CSV] [--steps N] [--out FILE]``
+``plugcal dem bench [--case a|b|scaling] [--pack CSV] [--steps N] [--threads N] [--out FILE]``
     The engine benchmarks of :mod:`plugcal.dem.bench` (``docs/benchmarks.md``).
 
 Heavy imports (numba, pandas) stay inside the handlers so ``plugcal --help`` is fast.
@@ -37,6 +37,7 @@ def register(subparsers) -> None:
     ben.add_argument("--case", choices=["a", "b", "scaling"], default="a")
     ben.add_argument("--pack", help="pack CSV (x,y,z,r in m); default benchmarks/data/pack_4000.csv of the checkout")
     ben.add_argument("--steps", type=int, default=20000, help="timed steps (default 20000)")
+    ben.add_argument("--threads", type=int, default=1, help="threads of the bond pass (case b only)")
     ben.add_argument("--out", help="also write the result as JSON to this file")
     ben.set_defaults(func=_bench)
     dem.set_defaults(func=lambda args: (dem.print_help(), 2)[1])
@@ -61,7 +62,12 @@ def _bench(args) -> int:
         raise PlugcalError(f"{pack}: needs numeric columns x,y,z,r ({exc})") from None
     if args.steps < 1:
         raise PlugcalError("--steps must be >= 1")
-    result = {"a": bench.case_a, "b": bench.case_b, "scaling": bench.scaling}[args.case](xr, args.steps)
+    if args.threads != 1 and args.case != "b":
+        raise PlugcalError("--threads applies to case b only (case a has no bonds)")
+    if args.case == "b":
+        result = bench.case_b(xr, args.steps, threads=args.threads)
+    else:
+        result = {"a": bench.case_a, "scaling": bench.scaling}[args.case](xr, args.steps)
     print(json.dumps(to_jsonable(result), indent=1))
     if args.out:
         atomic_write_json(args.out, result)

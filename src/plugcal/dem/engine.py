@@ -44,7 +44,7 @@ T_ESTAR, T_GSTAR, T_DAMP, T_MUS, T_MUR = range(5)
 
 @njit(cache=CACHE, **JIT)
 def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab,
-                   pi, pj, psh, nbonds, bi, bj, bstate, bintact, bparams, invI,
+                   pi, pj, psh, nbonds, bi, bj, bstate, bintact, bwork, bparams, invI,
                    wkind, wgeom, wmat, wvel, wdisp, wactive, wowner, wref,
                    cp, ck, csh, wforce, wtorque, dt, clamp_normal, max_overlap, info):
     """Evaluate all forces and torques at the current state.
@@ -143,7 +143,7 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
     broken = 0
     if nbonds > 0:
         broken = bond_forces(nbonds, bi, bj, bstate, bintact, bparams, pos, vel, omg, rad,
-                             invm, invI, frc, trq, dt)
+                             invm, invI, frc, trq, dt, bwork)
     # --- walls
     for w in range(wforce.shape[0]):
         for a in range(3):
@@ -232,7 +232,7 @@ def _kick(i, h, vel, omg, frc, trq, rollm, invm, invI):
 @njit(cache=CACHE, **JIT)
 def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, invI, mat,
             mtab, pi, pj, psh, xref, skin, lo, hi,
-            nbonds, bi, bj, bstate, bintact, bparams,
+            nbonds, bi, bj, bstate, bintact, bwork, bparams,
             wkind, wgeom, wmat, wvel, wdisp, wactive, wowner, wref, wdisp_ref,
             cp, ck, csh, wforce, wtorque, wforce_sum, clamp_normal, max_overlap, remove_lost,
             info):
@@ -334,7 +334,7 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
         # --- forces at the new positions, then the second half kick
         contacts, nb = compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity,
                                       mtab, pi, pj, psh, nbonds, bi, bj, bstate, bintact,
-                                      bparams, invI, wkind, wgeom, wmat, wvel, wdisp, wactive,
+                                      bwork, bparams, invI, wkind, wgeom, wmat, wvel, wdisp, wactive,
                                       wowner, wref, cp, ck, csh, wforce, wtorque, dt,
                                       clamp_normal, max_overlap, info)
         broken += nb

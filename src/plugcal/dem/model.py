@@ -318,7 +318,9 @@ class Options:
         What happens to a particle that leaves the domain: stop with an error, or delete
         it as EDEM does (counted in the summary).
     threads : int
-        Kernel threads; the kernels are serial (run one Snakemake job per core).
+        Threads of the bond update pass (numba ``prange``); contacts, walls and the
+        integration stay serial. One by default: the workflow runs one job per core.
+        Results agree between thread counts to round-off, not bit for bit.
     """
 
     clamp_normal_force: bool = False
@@ -332,6 +334,8 @@ class Options:
             raise PlugcalError(f"options.lost_particles must be 'error' or 'remove', got {self.lost_particles!r}")
         if not self.max_overlap_fraction > 0:
             raise PlugcalError("options.max_overlap_fraction must be > 0")
+        if isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1:
+            raise PlugcalError(f"options.threads must be an integer >= 1, got {self.threads!r}")
 
 
 @dataclass

@@ -119,7 +119,7 @@ def bond_network_frequency(bi, bj, pos, rad, invm, invI, kn, kt, radius, rtol=1e
     """
     from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
-    from .bond import bond_forces, bond_parameters
+    from .bond import bond_arrays, bond_forces, bond_parameters
 
     n = len(rad)
     nb = len(bi)
@@ -133,7 +133,7 @@ def bond_network_frequency(bi, bj, pos, rad, invm, invI, kn, kt, radius, rtol=1e
     pos = np.ascontiguousarray(pos, float)
     rad = np.ascontiguousarray(rad, float)
     scale = np.sqrt(np.concatenate([np.repeat(invm, 3), np.repeat(invI, 3)]))   # M^-1/2
-    state = np.zeros((nb, 8))
+    state, work = bond_arrays(nb)
     intact = np.ones(nb, dtype=np.bool_)
     frc = np.zeros((n, 3))
     trq = np.zeros((n, 3))
@@ -154,7 +154,8 @@ def bond_network_frequency(bi, bj, pos, rad, invm, invI, kn, kt, radius, rtol=1e
         intact[:] = True
         frc[:] = 0.0
         trq[:] = 0.0
-        bond_forces(nb, bi, bj, state, intact, params, pos, vel, omg, rad, zero, zero, frc, trq, 1.0)
+        bond_forces(nb, bi, bj, state, intact, params, pos, vel, omg, rad, zero, zero, frc, trq, 1.0,
+                    work)
         return -scale * np.concatenate([frc.ravel(), trq.ravel()]) / s
 
     op = LinearOperator((6 * n, 6 * n), matvec=matvec, dtype=float)

@@ -8,15 +8,17 @@ formation time. Nothing runs in Python per step.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time as _time
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from ..errors import PlugcalError
 from . import settings  # noqa: F401  (configures the numba cache before numba compiles)
-from .bond import BOND_STATE_WIDTH, bond_parameters
+from .bond import bond_arrays, bond_parameters
 from .engine import LEFT_DOMAIN, NAN, OK, PAIR_OVERLAP, WALL_OVERLAP, advance, compute_forces
 from .model import NORMAL_STRESS_MODES, Cone, FrustumMould, Plane, Scene
 from .neighbours import half_pairs, merge_history, wall_candidates
@@ -65,9 +67,10 @@ class Simulation:
     """
 
     def __init__(self, scene: Scene):
-        if scene.options.threads != 1:
-            raise PlugcalError("options.threads > 1 is not implemented: the kernels are serial; "
-                               "run one job per core instead")
+        available = numba.config.NUMBA_NUM_THREADS
+        if scene.options.threads > available:
+            raise PlugcalError(f"options.threads = {scene.options.threads} exceeds the "
+                               f"{available} threads numba may use (NUMBA_NUM_THREADS)")
         self.scene = scene
         self.time = 0.0
         self._velocity_override: dict[int, np.ndarray] = {}
@@ -90,7 +93,7 @@ class Simulation:
         self._nb = 0
         self._bi = np.zeros(0, np.int64)
         self._bj = np.zeros(0, np.int64)
-        self._bstate = np.zeros((0, BOND_STATE_WIDTH))
+        self._bstate, self._bwork = bond_arrays(0)
         self._bintact = np.zeros(0, np.bool_)
         self._bparams = np.zeros(11)
         self._info = np.zeros(5, np.int64)
@@ -322,8 +325,8 @@ class Simulation:
         self.contacts, _ = compute_forces(
             self._pos, self._vel, self._omg, self._frc, self._trq, self._rollm, self._rad,
             self._invm, self._mat, self._gravity, self._mtab, self._pi, self._pj, self._psh,
-            0, self._bi, self._bj, self._bstate, self._bintact, self._bparams, self._invI,
-            self._wkind, self._wgeom, self._wmat, self._wvel, self._wdisp, self._wactive,
+            0, self._bi, self._bj, self._bstate, self._bintact, self._bwork, self._bparams,
+            self._invI, self._wkind, self._wgeom, self._wmat, self._wvel, self._wdisp, self._wactive,
             self._wowner, self._wref, self._cp, self._ck, self._csh, self._wforce,
             self._wtorque, self.dt, self.scene.options.clamp_normal_force,
             self.scene.options.max_overlap_fraction, self._info)
@@ -356,13 +359,14 @@ class Simulation:
         if b is None:
             raise PlugcalError("the scene has no bonds block")
         bi, bj = half_pairs(self._pos, self._crad, 0.0, self._lo, self._hi)
-        limit = self._bond_limit(bi, bj)
+        with self._threads():
+            limit = self._bond_limit(bi, bj)
         if self.dt > limit:
             raise PlugcalError(f"unstable time step: dt = {self.dt:.3g} s exceeds the bond-network "
                                f"stability limit {limit:.3g} s")
         self._nb = len(bi)
         self._bi, self._bj = bi, bj
-        self._bstate = np.zeros((self._nb, BOND_STATE_WIDTH))
+        self._bstate, self._bwork = bond_arrays(self._nb)
         self._bintact = np.ones(self._nb, np.bool_)
         self._bparams = bond_parameters(b.normal_stiffness, b.tangential_stiffness, b.radius,
                                         b.critical_normal_stress, b.critical_tangential_stress,
@@ -473,6 +477,20 @@ class Simulation:
         Times are kept as step counts: an output is taken at the step nearest to each
         multiple of ``output.interval`` and at the end of the run.
         """
+        with self._threads():
+            return self._run(duration, callback, until)
+
+    @contextlib.contextmanager
+    def _threads(self):
+        # numba's thread count is per calling thread; set ours for the kernels, then restore
+        previous = numba.get_num_threads()
+        numba.set_num_threads(self.scene.options.threads)
+        try:
+            yield
+        finally:
+            numba.set_num_threads(previous)
+
+    def _run(self, duration, callback, until):
         t_end = until if until is not None else self.time + (self.scene.duration if duration is None else duration)
         end_step = self._steps_to(t_end)
         interval = self.scene.output.interval
@@ -495,8 +513,8 @@ class Simulation:
                 self._trq, self._rollm, self._rad, self._invm, self._invI, self._mat,
                 self._mtab, self._pi, self._pj, self._psh, self._xref, self.skin, self._lo,
                 self._hi, self._nb, self._bi, self._bj, self._bstate, self._bintact,
-                self._bparams, self._wkind, self._wgeom, self._wmat, self._wvel, self._wdisp,
-                self._wactive, self._wowner, self._wref, self._wdisp_ref, self._cp, self._ck,
+                self._bwork, self._bparams, self._wkind, self._wgeom, self._wmat, self._wvel,
+                self._wdisp, self._wactive, self._wowner, self._wref, self._wdisp_ref, self._cp, self._ck,
                 self._csh, self._wforce, self._wtorque, self._wforce_sum,
                 self.scene.options.clamp_normal_force, self.scene.options.max_overlap_fraction,
                 self.scene.options.lost_particles == "remove", self._info)

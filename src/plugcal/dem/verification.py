@@ -330,11 +330,11 @@ def drive_bond(params, kinematics, dt, n_steps, r=1e-3):
     ``(state history (K, 8), intact history (K,))`` with K ≤ n_steps (stops after the
     bond breaks).
     """
-    from .bond import BOND_STATE_WIDTH, bond_forces
+    from .bond import bond_arrays, bond_forces
 
     bi = np.array([0], np.int64)
     bj = np.array([1], np.int64)
-    state = np.zeros((1, BOND_STATE_WIDTH))
+    state, work = bond_arrays(1)
     intact = np.ones(1, np.bool_)
     rad = np.array([r, r])
     invm = np.ones(2)
@@ -352,8 +352,8 @@ def drive_bond(params, kinematics, dt, n_steps, r=1e-3):
         trq[:] = 0.0
         bond_forces(1, bi, bj, state, intact, params, np.ascontiguousarray(pos, float),
                     np.ascontiguousarray(vel, float), np.ascontiguousarray(omg, float), rad,
-                    invm, invI, frc, trq, dt)
-        states.append(state[0].copy())
+                    invm, invI, frc, trq, dt, work)
+        states.append(state[:, 0].copy())
         flags.append(bool(intact[0]))
         if not intact[0]:
             break

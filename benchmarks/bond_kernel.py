@@ -1,0 +1,123 @@
+"""The vectorised bond kernel against the scalar one it replaced, side by side.
+
+    .venv/bin/python benchmarks/bond_kernel.py [--seed 20230617] [--threads 1 2]
+
+The scalar kernel is ``plugcal.dem.bond.bond_forces`` as of commit 755488c (one bond
+after the other, branches on breakage; array-of-structures state), loaded from git so
+that it is compared as it was. Both kernels step the paper-scale block bonded at the
+paper's optimum (contact radius 1.6 mm) through 200 steps of the same random motion and
+must agree (breakage, stored loads, particle loads); then each is timed alternately
+(median of 300 calls, loads frozen by dt = 1e-12 s) on one and on more threads of the
+update pass. The vector instructions in the update pass's assembly are counted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))
+
+from plugcal.dem import BondModel, Simulation  # noqa: E402
+from plugcal.dem import bond as vectorised  # noqa: E402
+from plugcal.dem.settings import JIT  # noqa: E402
+from plugcal.io import read_yaml  # noqa: E402
+from plugcal.specimen.block import block_scene, generate_block  # noqa: E402
+from plugcal.specimen.setup import block_spec_from_config, materials_from_config  # noqa: E402
+
+SCALAR_COMMIT = "755488c"
+
+
+def scalar_kernel():
+    """``bond_forces`` of the scalar kernel, compiled from the git history."""
+    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{SCALAR_COMMIT}:src/plugcal/dem/bond.py"],
+                         check=True, capture_output=True, text=True).stdout
+    path = Path(tempfile.mkdtemp()) / "scalar_bond.py"
+    path.write_text(src.replace("from .settings import JIT", "from plugcal.dem.settings import JIT"))
+    spec = importlib.util.spec_from_file_location("scalar_bond", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.bond_forces
+
+
+def median_ns_per_bond(call, nb, repeat=300):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e9 / nb
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seed", type=int, default=20230617)
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    args = ap.parse_args(argv)
+    scalar = scalar_kernel()
+    cfg = read_yaml(ROOT / "config/config.yaml")
+    mats = materials_from_config(cfg)
+    blk = generate_block(block_spec_from_config(cfg), args.seed, *mats, log=lambda m: None)
+    s = Simulation(block_scene(blk.x, blk.r, blk.spec, *mats, duration=0.0, contact_radius=1.6e-3,
+                               bonds=BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3), dt=1e-5))
+    s.form_bonds()
+    nb, bi, bj, p = s._nb, s._bi, s._bj, s._bparams
+    common = (s._rad, s._invm, s._invI)
+    rng = np.random.default_rng(1)
+    vel = rng.normal(0, 3e-2, s._vel.shape)
+    omg = rng.normal(0, 30.0, s._omg.shape)
+
+    st_s, in_s = np.zeros((nb, 8)), np.ones(nb, np.bool_)
+    (st_v, work), in_v = vectorised.bond_arrays(nb), np.ones(nb, np.bool_)
+    frc_s, trq_s, frc_v, trq_v = (np.zeros_like(s._frc) for _ in range(4))
+    broken_s = broken_v = 0
+    for _ in range(200):
+        for a in (frc_s, trq_s, frc_v, trq_v):
+            a[:] = 0.0
+        broken_s += scalar(nb, bi, bj, st_s, in_s, p, s._pos, vel, omg, *common, frc_s, trq_s, 1e-5)
+        broken_v += vectorised.bond_forces(nb, bi, bj, st_v, in_v, p, s._pos, vel, omg, *common,
+                                           frc_v, trq_v, 1e-5, work)
+
+    def rel(a, b):
+        return float(np.abs(a - b).max() / np.abs(a).max())
+
+    print(f"{s.n} particles, {nb} bonds; after 200 steps of random motion: broken {broken_s} (scalar) "
+          f"vs {broken_v} (vectorised), flags equal {bool((in_s == in_v).all())}, max rel. difference "
+          f"stored loads {rel(st_s, st_v.T):.1e}, forces {rel(frc_s, frc_v):.1e}, torques {rel(trq_s, trq_v):.1e}")
+
+    st_s, in_s = np.zeros((nb, 8)), np.ones(nb, np.bool_)
+    (st_v, work), in_v = vectorised.bond_arrays(nb), np.ones(nb, np.bool_)
+    frozen = 1e-12
+    for threads in args.threads:
+        numba.set_num_threads(threads)
+        rows = []
+        for _ in range(3):
+            a = median_ns_per_bond(lambda: scalar(nb, bi, bj, st_s, in_s, p, s._pos, s._vel, s._omg, *common,
+                                                  frc_s, trq_s, frozen), nb)
+            b = median_ns_per_bond(lambda: vectorised.bond_forces(nb, bi, bj, st_v, in_v, p, s._pos, s._vel,
+                                                                  s._omg, *common, frc_v, trq_v, frozen, work), nb)
+            rows.append((a, b))
+        a, b = statistics.median(r[0] for r in rows), statistics.median(r[1] for r in rows)
+        print(f"threads {threads}: scalar {a:.1f} ns/bond, vectorised {b:.1f} ns/bond, ratio {a / b:.2f} "
+              f"(three alternating rounds: " + ", ".join(f"{x:.1f}/{y:.1f}" for x, y in rows) + ")")
+    # a fresh compilation (a kernel loaded from the disk cache carries no assembly)
+    fresh = numba.njit(parallel=True, **JIT)(vectorised.update_bonds.py_func)
+    fresh(nb, bi, bj, st_v, in_v.view(np.uint8), p, s._pos, s._vel, s._omg, *common, frozen, work)
+    asm = list(fresh.inspect_asm().values())[0]
+    print("update pass assembly: " + ", ".join(f"{op} {len(re.findall(op, asm))}"
+                                               for op in ("vgatherqpd", "vsqrtpd", "vdivpd", "ymm")))
+
+
+if __name__ == "__main__":
+    main()
