@@ -27,14 +27,12 @@ import numba
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "src"))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from plugcal.dem import BondModel, Simulation  # noqa: E402
+from paper_block import bonded_block  # noqa: E402
+
 from plugcal.dem import bond as vectorised  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
-from plugcal.io import read_yaml  # noqa: E402
-from plugcal.specimen.block import block_scene, generate_block  # noqa: E402
-from plugcal.specimen.setup import block_spec_from_config, materials_from_config  # noqa: E402
 
 SCALAR_COMMIT = "755488c"
 
@@ -66,12 +64,7 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     args = ap.parse_args(argv)
     scalar = scalar_kernel()
-    cfg = read_yaml(ROOT / "config/config.yaml")
-    mats = materials_from_config(cfg)
-    blk = generate_block(block_spec_from_config(cfg), args.seed, *mats, log=lambda m: None)
-    s = Simulation(block_scene(blk.x, blk.r, blk.spec, *mats, duration=0.0, contact_radius=1.6e-3,
-                               bonds=BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3), dt=1e-5))
-    s.form_bonds()
+    s = bonded_block(args.seed)
     nb, bi, bj, p = s._nb, s._bi, s._bj, s._bparams
     common = (s._rad, s._invm, s._invI)
     rng = np.random.default_rng(1)

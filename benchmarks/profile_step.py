@@ -19,14 +19,12 @@ from pathlib import Path
 import numba
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "src"))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from plugcal.dem import BondModel, Simulation  # noqa: E402
+from paper_block import bonded_block  # noqa: E402
+
 from plugcal.dem.bond import bond_forces  # noqa: E402
 from plugcal.dem.engine import compute_forces  # noqa: E402
-from plugcal.io import read_yaml  # noqa: E402
-from plugcal.specimen.block import block_scene, generate_block  # noqa: E402
-from plugcal.specimen.setup import block_spec_from_config, materials_from_config  # noqa: E402
 
 
 def _median_us(f, n=200):
@@ -45,15 +43,9 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=20230617)
     ap.add_argument("--threads", type=int, default=1)
     args = ap.parse_args(argv)
-    cfg = read_yaml(args.config)
-    mats = materials_from_config(cfg)
-    block = generate_block(block_spec_from_config(cfg), args.seed, *mats, log=lambda m: None)
-    bonds = BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3)
-    s = Simulation(block_scene(block.x, block.r, block.spec, *mats, duration=0.0, contact_radius=1.6e-3,
-                               bonds=bonds, dt=1e-5))
+    s = bonded_block(args.seed, args.config)
     s.scene.options.threads = args.threads
     numba.set_num_threads(args.threads)
-    s.form_bonds()
     s.set_wall_active("mould", False)
     s.run(duration=1e-3)
 

@@ -125,14 +125,16 @@ def test_one_factor_range_reruns_only_the_affected_screening_jobs(finished, tmp_
 def test_time_step_row_reports_the_steps_the_jobs_used(tmp_path):
     # dt: auto is decided per design point; the report must show what was used, not "auto"
     from plugcal.io import atomic_write_json
-    from plugcal.report.calibration import _time_step_row
+    from plugcal.report.calibration import _benchmarks, _time_step_row
 
     dirs = []
     for k, dt in enumerate([6.57e-6, 1.27e-5, 2.0e-5]):
-        d = tmp_path / f"r{k}"
-        d.mkdir()
-        atomic_write_json(d / "result.json", {"dt_s": dt})
+        d = tmp_path / "stage" / "runs" / f"r{k}"
+        d.mkdir(parents=True)
+        atomic_write_json(d / "result.json", {"dt_s": dt, "particles": 10, "steps": 5,
+                                              "wall_seconds": 1.0, "particle_steps_per_second": 50.0})
         dirs.append(str(d))
-    row = _time_step_row("auto", dirs)
+    used = _benchmarks(dirs)["dt_s"].tolist()
+    row = _time_step_row("auto", used)
     assert "6.57e-06–2e-05 s over 3 DEM runs" in row["value"] and "auto" in row["value"]
-    assert _time_step_row(1e-5, dirs[:1])["value"] == "1e-05 s"
+    assert _time_step_row(1e-5, used[:1])["value"] == "1e-05 s"

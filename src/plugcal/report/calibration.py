@@ -82,7 +82,7 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
         tsv = Path("results/benchmarks/dem_puncture") / stage / f"{run}.tsv"
         res = read_json(d / "result.json")
         row = {"stage": stage, "run": run, "particles": res["particles"], "steps": res["steps"],
-               "dem_wall_s": res["wall_seconds"],
+               "dt_s": res["dt_s"], "dem_wall_s": res["wall_seconds"],
                "particle_steps_per_s": res["particle_steps_per_second"]}
         if tsv.is_file():
             b = pd.read_csv(tsv, sep="\t")
@@ -92,10 +92,8 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _time_step_row(dt, run_dirs) -> dict:
-    """The assumptions-table row of the time step, with the values the DEM jobs used."""
-    runs = run_dirs if isinstance(run_dirs, list) else [run_dirs]
-    used = [read_json(Path(d) / "result.json")["dt_s"] for d in runs]
+def _time_step_row(dt, used) -> dict:
+    """The assumptions-table row of the time step, with the values the DEM jobs used [s]."""
     span = f"{min(used):.3g}–{max(used):.3g} s over {len(used)} DEM runs" if used else "no runs"
     if dt == "auto":
         return {"item": "time step", "value": f"auto per design point: {span}",
@@ -116,6 +114,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     page = Page("plugcal calibration report",
                 subtitle="DEM bonding parameters of a plug-seedling substrate block, after Bai et al. (2023)")
 
+    runs = inputs["runs"] if isinstance(inputs["runs"], list) else [inputs["runs"]]
+    timings = _benchmarks(runs)
     tt = read_json(inputs["ttest"])
     opt = read_json(inputs["optimum"])
     best = read_json(inputs["best"])
@@ -153,7 +153,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
          "why": "the paper gives no probe geometry"},
         {"item": "force protocol", "value": f"cone reaction averaged per {p['output_interval']*1e3:g} ms, smoothed over {p['smoothing_stroke']*1e3:g} mm of stroke; max over the forward stroke",
          "why": "DEM force noise would otherwise inflate the maximum; raw and 10 Hz-sampled maxima are reported too"},
-        _time_step_row(p["dt"], inputs["runs"]),
+        _time_step_row(p["dt"], timings["dt_s"].tolist() if len(timings) else []),
         {"item": "bond model switches", "value": f"normal stress {p['normal_stress']}, bond damping {p['bond_damping_ratio']:g}, normal-force clamp {p['clamp_normal_force']}",
          "why": "EDEM-parity defaults (see docs/validation.md)"},
         {"item": "'dynamic friction' of Table 1", "value": "EDEM rolling friction (standard, constant torque)", "why": "EDEM pairs have e, μs, μr only"},
@@ -172,7 +172,6 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     srows.append({"seed": "paper", "particles": 3882, "packing_fraction": np.nan, "mean_coordination": np.nan,
                   "bonds at Rc=1.6 mm": 11151})
     sec.table(pd.DataFrame(srows), caption="Specimens: count, packing fraction, coordination and the bonds that form per contact radius, beside the paper's 3882 particles / 11151 bonds.")
-    runs = inputs["runs"] if isinstance(inputs["runs"], list) else [inputs["runs"]]
     for d in runs:
         for png, cap in (("block.png", "Block and its bond network (Fig. 3 analogue)"),
                          ("cut.png", "Mid-plane cut after the puncture, broken bonds red (Fig. 5 analogue)"),
@@ -291,7 +290,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     sec.table(audit[bad], caption="Published numbers that do not agree with the paper's own data.")
 
     sec = page.section("Provenance")
-    sec.table(_benchmarks(runs), caption="Wall time per DEM job (result.json and Snakemake benchmark files).")
+    sec.table(timings, caption="Time step and wall time per DEM job (result.json and Snakemake benchmark files).")
     sec.table(_versions(), caption=f"Software; git commit {_git_commit()}; machine {platform.node()} ({platform.machine()}).")
     sec.pre(yaml.safe_dump(json.loads(json.dumps(cfg)), sort_keys=False))
     return page.write(out_path)
