@@ -79,7 +79,8 @@ def main(argv=None):
         row["cost_per_particle_step_relative"] = row["wall_s"] / (row["particles"] * row["steps"]) / base
     out["scaling"] = sc
     print(pd.DataFrame(sc)[["tiles", "particles", "particle_steps_per_s", "cost_per_particle_step_relative",
-                            "bytes_per_particle"]].to_string(), flush=True)
+                            "bytes_per_particle", "settling_steps", "rebuilds_while_timed"]].to_string(),
+          flush=True)
     atomic_write_json(args.out, out)
 
 

@@ -89,8 +89,10 @@ def case_b(xr, steps=20000, threads=1):
 def scaling(xr, steps=4000, tiles=((1, 1), (2, 1), (2, 2), (4, 2))):
     """Case (a) cost per particle-step for tiled packs (plus a quarter pack).
 
-    Each pack first runs 3000 untimed steps: the seams between tiles (and the cut edges
-    of the quarter) relax and the neighbour lists settle, as in a resting pack.
+    Each pack first settles untimed (:func:`settle`): the seams between tiles and the cut
+    edges of the quarter relax until the neighbour lists stop changing, as in the resting
+    pack of case (a). (With a fixed 3000 settling steps the quarter pack was still
+    flowing, a neighbour rebuild every ~10 steps, and measured the cost of a flow.)
     """
     quarter = xr[(xr[:, 0] < BOX / 2) & (xr[:, 1] < BOX / 2)]
     out = [dict(case_a_box(quarter, steps, (BOX / 2, BOX / 2)), tiles="quarter")]
@@ -99,7 +101,27 @@ def scaling(xr, steps=4000, tiles=((1, 1), (2, 1), (2, 2), (4, 2))):
     return out
 
 
+def settle(sim, chunk=2000, max_steps=60000):
+    """Run ``sim`` untimed until a whole ``chunk`` of steps needs no neighbour rebuild.
+
+    Returns the number of steps it took; raises if the pack is still moving after
+    ``max_steps``.
+    """
+    done = 0
+    while done < max_steps:
+        before = sim.rebuilds
+        sim.run(duration=chunk * sim.dt)
+        done += chunk
+        if sim.rebuilds == before:
+            return done
+    raise RuntimeError(f"the pack of {sim.n} particles did not come to rest in {max_steps} steps")
+
+
 def case_a_box(xr, steps, box):
     from .simulation import Simulation
 
-    return _time(Simulation(pack_scene(xr, 2e-5, box=box)), steps, warmup=3000)
+    sim = Simulation(pack_scene(xr, 2e-5, box=box))
+    settled = settle(sim)
+    rebuilds = sim.rebuilds
+    out = _time(sim, steps, warmup=0)
+    return dict(out, settling_steps=settled, rebuilds_while_timed=sim.rebuilds - rebuilds)
