@@ -138,8 +138,7 @@ def _bonded_pack(threads):
     x = 1e-3 + 2.05e-3 * g + rng.normal(0, 5e-5, g.shape)
     xr = np.column_stack([x, np.full(len(x), 1e-3)])
     scene = pack_scene(xr, 1e-5, bonds=BondModel(7.3e6, 6.775e6, 300.0, 300.0, 1.813e-3),
-                       cone=True, box=(13e-3, 13e-3))
-    scene.options = Options(max_overlap_fraction=5.0, lost_particles="remove", threads=threads)
+                       cone=True, box=(13e-3, 13e-3), threads=threads)
     scene.duration = 0.04
     return Simulation(scene)
 
