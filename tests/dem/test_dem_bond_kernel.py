@@ -14,7 +14,8 @@ import pytest
 
 from plugcal.dem import BondModel, Simulation
 from plugcal.dem.bond import (P_AREA, P_KB, P_KN, P_KT, P_KTW, P_MODE, P_POLAR, P_RB, P_SIGC,
-                              P_TAUC, P_ZETA, bond_arrays, bond_forces, bond_parameters)
+                              P_TAUC, P_ZETA, bond_arrays, bond_forces, bond_parameters,
+                              compact_bonds)
 from plugcal.dem.model import Options
 from plugcal.errors import PlugcalError
 
@@ -128,6 +129,71 @@ def test_kernel_matches_the_one_bond_reference(mode, zeta):
     by_removal = int((((bi == 3) | (bj == 3)) & ref_intact_at_start).sum())
     assert by_removal + 20 < ref_broken < 0.9 * nb   # the test exercised stress breakage
     assert np.isfinite(frc).all() and np.isfinite(trq).all()
+
+
+def test_compaction_moves_broken_bonds_out_without_changing_the_loads():
+    """Bonds broken by random motion are moved behind the intact ones; the next step's
+    particle loads and bond states equal those of the uncompacted arrays (to round-off:
+    a bond may move between the vector body and the scalar remainder)."""
+    rng = np.random.default_rng(3)
+    pos, bi, bj, rad, invm, invI = _random_network(rng)
+    n, nb = len(rad), len(bi)
+    p = bond_parameters(7.3e6, 6.775e6, 1.813e-3, 60.0, 60.0)
+    state, work = bond_arrays(nb)
+    intact = np.ones(nb, np.bool_)
+    dt = 1e-5
+
+    def step(nbonds, bi, bj, state, intact):
+        frc = np.zeros((n, 3))
+        trq = np.zeros((n, 3))
+        bond_forces(nbonds, bi, bj, state, intact, p, pos, vel, omg, rad, invm, invI, frc, trq,
+                    dt, work)
+        return frc, trq
+
+    for _ in range(15):
+        vel = rng.normal(0, 2e-2, (n, 3))
+        omg = rng.normal(0, 20.0, (n, 3))
+        step(nb, bi, bj, state, intact)
+        pos = pos + dt * vel
+    assert 20 < (~intact).sum() < 0.9 * nb
+    ci, cj, cs, cf = bi.copy(), bj.copy(), state.copy(), intact.copy()
+    bid = np.arange(nb)
+    kept = compact_bonds(nb, ci, cj, cs, cf, bid)
+    assert kept == intact.sum()
+    assert cf[:kept].all() and not cf[kept:].any()
+    np.testing.assert_array_equal(bid[:kept], np.flatnonzero(intact))   # order kept (so
+    np.testing.assert_array_equal(ci[:kept], bi[intact])                # the sort by i)
+    assert sorted(bid) == list(range(nb))
+    np.testing.assert_array_equal(ci[np.argsort(bid)], bi)
+    np.testing.assert_array_equal(cj[np.argsort(bid)], bj)
+    np.testing.assert_array_equal(cs[:, :kept], state[:, intact])
+    assert (cs[:, kept:] == 0.0).all()
+    assert compact_bonds(kept, ci, cj, cs, cf, bid) == kept      # nothing more to move
+    vel = rng.normal(0, 2e-2, (n, 3))
+    omg = rng.normal(0, 20.0, (n, 3))
+    f_all, t_all = step(nb, bi, bj, state, intact)
+    f_kept, t_kept = step(kept, ci, cj, cs, cf)
+    np.testing.assert_allclose(f_kept, f_all, rtol=0, atol=1e-13 * np.abs(f_all).max())
+    np.testing.assert_allclose(t_kept, t_all, rtol=0, atol=1e-13 * np.abs(t_all).max())
+    np.testing.assert_array_equal(cf[:kept], intact[bid[:kept]])
+    np.testing.assert_allclose(cs[:, :kept], state[:, bid[:kept]], rtol=0,
+                               atol=1e-13 * np.abs(state).max())
+
+
+def test_simulation_sweeps_only_intact_bonds_and_reports_all():
+    """In a bonded indentation the broken bonds leave the swept columns at the rebuilds,
+    while ``bonds()`` still lists every formed bond in formation order."""
+    sim = _bonded_pack(1)
+    sim.form_bonds()
+    formed_i, formed_j, _ = sim.bonds()
+    sim.run()
+    i, j, intact = sim.bonds()
+    np.testing.assert_array_equal(i, formed_i)
+    np.testing.assert_array_equal(j, formed_j)
+    assert sim.bonds_broken > 50
+    assert intact.sum() == sim.bonds_formed - sim.bonds_broken
+    assert intact.sum() <= sim._nb < sim.bonds_formed            # the sweep has shrunk
+    assert not sim._bintact[sim._nb:].any()
 
 
 def _bonded_pack(threads):

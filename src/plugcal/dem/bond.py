@@ -31,11 +31,17 @@ Implementation: two passes, so that the arithmetic runs four bonds at a time (AV
    non-aliasing, which is what lets LLVM vectorise it (gathers, packed square roots);
    the same loop in an ordinary ``@njit`` function stays scalar because LLVM cannot
    bound the indirectly indexed reads against the stores. The body is branch-free
-   (breakage is a 0/1 factor) and the arrays are structure-of-arrays
+   (breakage is a select) and the arrays are structure-of-arrays
    (``state[k, b]``, ``work[k, b]``): both are needed for the vectoriser. With
    ``numba.set_num_threads(n)`` the pass runs on n threads.
 2. :func:`bond_forces` then adds the loads to the particles in one serial sweep (no
    write races; bonds sorted by *i*, so the reaction on *i* is summed in registers).
+
+Both passes visit only the first ``nbonds`` columns. A broken bond costs as much as an
+intact one there (branch-free), so :func:`compact_bonds`, called at every neighbour-list
+rebuild, moves the bonds broken since the last rebuild behind the intact ones: after a
+block fails, the bond pass shrinks with it instead of sweeping dead bonds to the end of
+the stroke.
 
 Every bond is computed by the same arithmetic whatever the thread count, but a bond
 that falls in the scalar remainder of a thread's chunk may differ from its vectorised
@@ -342,3 +348,65 @@ def bond_forces(nbonds, bi, bj, state, intact, params, pos, vel, omg, rad, invm,
         tiz += work[W_MIZ, b]
     _add_load(frc, trq, cur, fix, fiy, fiz, tix, tiy, tiz)
     return int(broken)
+
+
+@njit(cache=CACHE, **JIT)
+def compact_bonds(nbonds, bi, bj, state, intact, bond_id):
+    """Move the broken bonds among the first ``nbonds`` behind the intact ones.
+
+    The intact bonds keep their order (so the sweep's sort by ``bi`` is kept) and their
+    state; the broken ones follow them with zero state, ``intact`` False. ``bond_id``
+    (the formation index of each column) is permuted alongside, so that the network can
+    be reported in formation order.
+
+    Parameters
+    ----------
+    nbonds : int
+        Number of columns in use (intact, or broken since the last compaction).
+    bi, bj, bond_id : int arrays
+        Bonded particles and formation index of every column; permuted in place.
+    state : (8, n) float array
+        Elastic loads; permuted in place.
+    intact : bool array
+        Intact flags; permuted in place.
+
+    Returns
+    -------
+    int
+        Number of intact bonds, now the columns ``0 .. result - 1``.
+    """
+    nbroken = 0
+    for b in range(nbonds):
+        if not intact[b]:
+            nbroken += 1
+    if nbroken == 0:
+        return nbonds
+    gone_i = np.empty(nbroken, bi.dtype)
+    gone_j = np.empty(nbroken, bj.dtype)
+    gone_id = np.empty(nbroken, bond_id.dtype)
+    w = 0
+    k = 0
+    for b in range(nbonds):
+        if intact[b]:
+            if w != b:
+                bi[w] = bi[b]
+                bj[w] = bj[b]
+                bond_id[w] = bond_id[b]
+                intact[w] = True
+                for r in range(BOND_STATE_WIDTH):
+                    state[r, w] = state[r, b]
+            w += 1
+        else:
+            gone_i[k] = bi[b]
+            gone_j[k] = bj[b]
+            gone_id[k] = bond_id[b]
+            k += 1
+    for k in range(nbroken):
+        b = w + k
+        bi[b] = gone_i[k]
+        bj[b] = gone_j[k]
+        bond_id[b] = gone_id[k]
+        intact[b] = False
+        for r in range(BOND_STATE_WIDTH):
+            state[r, b] = 0.0
+    return w

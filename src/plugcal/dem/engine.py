@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .bond import bond_forces
+from .bond import bond_forces, compact_bonds
 from .contact import hertz_mindlin
 from .neighbours import half_pairs, merge_history, wall_candidates
 from .settings import CACHE, JIT
@@ -232,7 +232,7 @@ def _kick(i, h, vel, omg, frc, trq, rollm, invm, invI):
 @njit(cache=CACHE, **JIT)
 def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, invI, mat,
             mtab, pi, pj, psh, xref, skin, lo, hi,
-            nbonds, bi, bj, bstate, bintact, bwork, bparams,
+            nbonds, bi, bj, bstate, bintact, bond_id, bwork, bparams,
             wkind, wgeom, wmat, wvel, wdisp, wactive, wowner, wref, wdisp_ref,
             cp, ck, csh, wforce, wtorque, wforce_sum, clamp_normal, max_overlap, remove_lost,
             info):
@@ -241,12 +241,14 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
     ``frc``/``trq``/``rollm`` must hold the forces of the current state on entry (call
     :func:`compute_forces` once before the first call). ``wforce_sum`` accumulates the
     wall reaction forces of every step (for interval means). Lists that a rebuild
-    replaces are returned.
+    replaces are returned. At each rebuild the bonds broken since the previous one are
+    moved behind the first ``nbonds`` columns (:func:`~plugcal.dem.bond.compact_bonds`);
+    the number of columns still in use is returned.
 
     Returns
     -------
     tuple
-        ``(steps_done, contacts, broken, rebuilds, pi, pj, psh, cp, ck, csh)``.
+        ``(steps_done, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh)``.
     """
     n = pos.shape[0]
     h = 0.5 * dt
@@ -302,7 +304,7 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
             if d2 > dmax2:
                 dmax2 = d2
         if info[0] != OK:
-            return steps, contacts, broken, rebuilds, pi, pj, psh, cp, ck, csh
+            return steps, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh
         # --- walls move
         wmax2 = 0.0
         for k in range(wkind.shape[0]):
@@ -330,6 +332,7 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
             for k in range(wkind.shape[0]):
                 for a in range(3):
                     wdisp_ref[k, a] = wdisp[k, a]
+            nbonds = compact_bonds(nbonds, bi, bj, bstate, bintact, bond_id)
             rebuilds += 1
         # --- forces at the new positions, then the second half kick
         contacts, nb = compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity,
@@ -348,5 +351,5 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
         steps += 1
         if info[0] != OK:
             info[1] = step
-            return steps, contacts, broken, rebuilds, pi, pj, psh, cp, ck, csh
-    return steps, contacts, broken, rebuilds, pi, pj, psh, cp, ck, csh
+            return steps, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh
+    return steps, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh

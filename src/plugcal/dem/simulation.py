@@ -90,9 +90,13 @@ class Simulation:
         self.contacts = 0
         self.wall_seconds = 0.0
         self._bonds_pending = scene.bonds is not None
+        # bond columns: the first _nb are in use (intact, or broken since the last
+        # neighbour rebuild, which moves broken bonds behind them); _bid is each
+        # column's formation index
         self._nb = 0
         self._bi = np.zeros(0, np.int64)
         self._bj = np.zeros(0, np.int64)
+        self._bid = np.zeros(0, np.int64)
         self._bstate, self._bwork = bond_arrays(0)
         self._bintact = np.zeros(0, np.bool_)
         self._bparams = np.zeros(11)
@@ -366,6 +370,7 @@ class Simulation:
                                f"stability limit {limit:.3g} s")
         self._nb = len(bi)
         self._bi, self._bj = bi, bj
+        self._bid = np.arange(self._nb)
         self._bstate, self._bwork = bond_arrays(self._nb)
         self._bintact = np.ones(self._nb, np.bool_)
         self._bparams = bond_parameters(b.normal_stiffness, b.tangential_stiffness, b.radius,
@@ -376,8 +381,10 @@ class Simulation:
         return self._nb
 
     def bonds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Bonded pairs as particle ids ``(i, j, intact)``."""
-        return self._order[self._bi], self._order[self._bj], self._bintact.copy()
+        """Bonded pairs as particle ids ``(i, j, intact)``, in formation order."""
+        col = np.empty_like(self._bid)
+        col[self._bid] = np.arange(len(self._bid))
+        return self._order[self._bi[col]], self._order[self._bj[col]], self._bintact[col]
 
     # ------------------------------------------------------------------ walls
     def wall_index(self, name: str) -> int:
@@ -507,13 +514,13 @@ class Simulation:
             n = max(1, self._next_stop(end_step) - self.step)
             self._wforce_sum[:] = 0.0
             t0 = _time.perf_counter()
-            (done, self.contacts, broken, rebuilds, self._pi, self._pj, self._psh, self._cp,
+            (done, self.contacts, broken, rebuilds, self._nb, self._pi, self._pj, self._psh, self._cp,
              self._ck, self._csh) = advance(
                 n, self.dt, self._gravity, self._pos, self._vel, self._omg, self._frc,
                 self._trq, self._rollm, self._rad, self._invm, self._invI, self._mat,
                 self._mtab, self._pi, self._pj, self._psh, self._xref, self.skin, self._lo,
                 self._hi, self._nb, self._bi, self._bj, self._bstate, self._bintact,
-                self._bwork, self._bparams, self._wkind, self._wgeom, self._wmat, self._wvel,
+                self._bid, self._bwork, self._bparams, self._wkind, self._wgeom, self._wmat, self._wvel,
                 self._wdisp, self._wactive, self._wowner, self._wref, self._wdisp_ref, self._cp, self._ck,
                 self._csh, self._wforce, self._wtorque, self._wforce_sum,
                 self.scene.options.clamp_normal_force, self.scene.options.max_overlap_fraction,
