@@ -209,24 +209,42 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
 
 
 @njit(inline="always", **JIT, cache=False)
-def _kick(i, h, vel, omg, frc, trq, rollm, invm, invI):
-    """Half kick of particle i by time h, with the rolling-torque clamp."""
-    im = invm[i]
-    vel[i, 0] += h * frc[i, 0] * im
-    vel[i, 1] += h * frc[i, 1] * im
-    vel[i, 2] += h * frc[i, 2] * im
-    ii = invI[i]
-    omg[i, 0] += h * trq[i, 0] * ii
-    omg[i, 1] += h * trq[i, 1] * ii
-    omg[i, 2] += h * trq[i, 2] * ii
-    if rollm[i] > 0.0:
-        w = math.sqrt(omg[i, 0] ** 2 + omg[i, 1] ** 2 + omg[i, 2] ** 2)
+def _kicked(h, im, ii, rm, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz):
+    """One particle's half kick by time ``h`` [s], with the rolling-torque clamp.
+
+    Takes and returns scalars only: an inlined helper that takes arrays keeps numba's
+    reference counting of them, two atomic NRT calls per array per particle per kick
+    (measured: ≈ 15 % of a bonded step).
+
+    Returns
+    -------
+    tuple
+        ``(vx, vy, vz, wx, wy, wz)`` after the kick [m/s, rad/s].
+    """
+    vx += h * fx * im
+    vy += h * fy * im
+    vz += h * fz * im
+    wx += h * tx * ii
+    wy += h * ty * ii
+    wz += h * tz * ii
+    if rm > 0.0:
+        w = math.sqrt(wx ** 2 + wy ** 2 + wz ** 2)
         if w > 0.0:
-            dw = h * rollm[i] * ii
+            dw = h * rm * ii
             f = 0.0 if dw >= w else (w - dw) / w
-            omg[i, 0] *= f
-            omg[i, 1] *= f
-            omg[i, 2] *= f
+            wx *= f
+            wy *= f
+            wz *= f
+    return vx, vy, vz, wx, wy, wz
+
+
+@njit(inline="always", **JIT, cache=False)
+def _kick(i, h, vel, omg, frc, trq, rollm, invm, invI):
+    """Half kick of particle i by time h (see :func:`_kicked`)."""
+    (vel[i, 0], vel[i, 1], vel[i, 2], omg[i, 0], omg[i, 1], omg[i, 2]) = _kicked(
+        h, invm[i], invI[i], rollm[i], vel[i, 0], vel[i, 1], vel[i, 2],
+        omg[i, 0], omg[i, 1], omg[i, 2], frc[i, 0], frc[i, 1], frc[i, 2],
+        trq[i, 0], trq[i, 1], trq[i, 2])
 
 
 @njit(cache=CACHE, **JIT)
