@@ -1,6 +1,6 @@
-"""One paper-scale puncture at the paper's optimum, this checkout against an older commit.
+"""One paper-scale puncture run, this checkout against an older commit, alternating.
 
-    .venv/bin/python benchmarks/ab_puncture.py --base 7048b05 [--rounds 3] [--out ab.json]
+    .venv/bin/python benchmarks/ab_puncture.py --base 7048b05 [--rounds 3] [--params P.yaml] [--out ab.json]
 
 The two versions run alternately (base, this checkout, base, ...) in the same
 environment, so that the machine's drift hits both alike; the older one from its own
@@ -8,7 +8,7 @@ sources, exported with ``git archive`` and put first on ``PYTHONPATH`` (each ver
 its own numba cache: the cache is keyed by the engine sources). The specimen is the
 config's first seed, made once by this checkout; the point is the paper's optimum
 (contact radius 1.6 mm, S_n 7.3·10⁶, S_t 6.775·10⁶ N/m³, σ_c = τ_c = 2600 Pa,
-R_B 1.813 mm). Prints and writes each run's wall time and peak force, the medians and
+R_B 1.813 mm) unless ``--params`` names another (a ``plugcal puncture`` parameter file). Prints and writes each run's wall time and peak force, the medians and
 their ratio; the peak forces are expected to agree (an engine change that changes only
 the speed leaves them identical).
 """
@@ -33,6 +33,7 @@ PAPER_OPTIMUM = {"contact_radius": 1.6e-3, "normal_stiffness": 7.3e6,
 
 def _export(rev, into):
     """The ``src`` tree of commit ``rev`` under ``into``; returns its path."""
+    Path(into).mkdir(parents=True)
     archive = Path(into) / "src.tar"
     with open(archive, "wb") as fh:
         subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src"], stdout=fh, check=True)
@@ -58,6 +59,7 @@ def main(argv=None):
     ap.add_argument("--base", required=True, help="git revision to compare against")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--config", default=str(ROOT / "config/config.yaml"))
+    ap.add_argument("--params", help="bond parameters (YAML); default the paper's optimum")
     ap.add_argument("--out", help="JSON file for the runs")
     args = ap.parse_args(argv)
     import yaml
@@ -71,7 +73,8 @@ def main(argv=None):
                         "--seed", str(seed), "--out", str(block)], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         params = tmp / "params.yaml"
-        params.write_text(yaml.safe_dump(PAPER_OPTIMUM))
+        point = (yaml.safe_load(Path(args.params).read_text()) if args.params else PAPER_OPTIMUM)
+        params.write_text(yaml.safe_dump(point))
         runs = {"base": [], "head": []}
         for k in range(args.rounds):
             for name, src in (("base", base_src), ("head", None)):
@@ -83,7 +86,8 @@ def main(argv=None):
     print(f"median wall: base {med['base']:.1f} s, this checkout {med['head']:.1f} s, "
           f"ratio {med['base'] / med['head']:.2f}")
     if args.out:
-        Path(args.out).write_text(json.dumps({"base": args.base, "runs": runs, "median_wall_s": med},
+        Path(args.out).write_text(json.dumps({"base": args.base, "params": point, "runs": runs,
+                                              "median_wall_s": med},
                                              indent=1) + "\n")
 
 
