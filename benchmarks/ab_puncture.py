@@ -5,12 +5,13 @@
 The two versions run alternately (base, this checkout, base, ...) in the same
 environment, so that the machine's drift hits both alike; the older one from its own
 sources, exported with ``git archive`` and put first on ``PYTHONPATH`` (each version keeps
-its own numba cache: the cache is keyed by the engine sources). The specimen is the
+its own numba cache, warmed before anything is timed). The specimen is the
 config's first seed, made once by this checkout; the point is the paper's optimum
 (contact radius 1.6 mm, S_n 7.3·10⁶, S_t 6.775·10⁶ N/m³, σ_c = τ_c = 2600 Pa,
-R_B 1.813 mm) unless ``--params`` names another (a ``plugcal puncture`` parameter file). Prints and writes each run's wall time and peak force, the medians and
-their ratio; the peak forces are expected to agree (an engine change that changes only
-the speed leaves them identical).
+R_B 1.813 mm) unless ``--params`` names another (a ``plugcal puncture`` parameter
+file). Prints and writes each run's wall time and peak force, the medians and their
+ratio; the peak forces are expected to agree (an engine change that changes only the
+speed leaves them identical).
 """
 
 from __future__ import annotations
@@ -42,10 +43,22 @@ def _export(rev, into):
     return Path(into) / "src"
 
 
-def _run(src, block, params, config, out):
+def _env(src):
     env = dict(os.environ)
     if src is not None:
         env["PYTHONPATH"] = str(src)
+    return env
+
+
+def _warm_up(src):
+    """Compile a version's kernels into its numba cache (untimed): numba keys the cache
+    by the source path, so the exported tree starts cold."""
+    subprocess.run([sys.executable, "-c", "from plugcal.specimen.warmup import warm_up; warm_up()"],
+                   env=_env(src), check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def _run(src, block, params, config, out):
+    env = _env(src)
     subprocess.run([sys.executable, "-m", "plugcal", "puncture", "--block", str(block),
                     "--params", str(params), "--config", str(config), "--out", str(out)],
                    env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -75,6 +88,8 @@ def main(argv=None):
         params = tmp / "params.yaml"
         point = (yaml.safe_load(Path(args.params).read_text()) if args.params else PAPER_OPTIMUM)
         params.write_text(yaml.safe_dump(point))
+        _warm_up(base_src)
+        _warm_up(None)
         runs = {"base": [], "head": []}
         for k in range(args.rounds):
             for name, src in (("base", base_src), ("head", None)):

@@ -257,9 +257,13 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
 
     # ---------------------------------------------------------------- optimum
     sec = page.section("Optimisation to the target force")
+
+    def shown(k, v):
+        scale, unit = DISPLAY.get(k, (1.0, ""))
+        return f"{v * scale:.4g} {unit}"
+
     sec.table(pd.DataFrame([{"factor": k, "coded": opt["chosen"]["coded"][k], "natural (SI)": v,
-                             "natural": f"{v * DISPLAY.get(k, (1.0, ''))[0]:.4g} {DISPLAY.get(k, (1.0, ''))[1]}"}
-                            for k, v in chosen.items()]),
+                             "natural": shown(k, v)} for k, v in chosen.items()]),
               caption=f"Chosen by rule '{opt['chosen']['rule']}': predicted {opt['chosen']['predicted']:.4f} N, D = {opt['chosen']['desirability']:.3f}.")
     sec.table(pd.DataFrame(opt["solutions"]).head(10), caption="Ranked solutions (multi-start Nelder–Mead, deduplicated).")
     sec.figure(Path(inputs["level_set"]).read_bytes(), caption="The level set ŷ = target in coded units: every point on it is a D = 1 solution.", width="70%")
