@@ -12,6 +12,14 @@
   engine sources (``cache_dir()``, under ``$PLUGCAL_NUMBA_CACHE`` or
   ``~/.cache/plugcal/numba``); parallel Snakemake jobs warm it once first
   (``plugcal dem warmup``) so they never write the same cache file concurrently.
+* Vector width – on a CPU with AVX-512, LLVM's default tuning ("prefer-256-bit") keeps
+  the vectorised loops at four doubles per instruction; the bond update pass is bound by
+  its instruction count, not by memory, and runs 1.4–1.5× faster with eight
+  (``docs/benchmarks.md``). :func:`_configure_vector_width` therefore lifts that
+  preference through numba's ``CPU_FEATURES`` setting before the first kernel is compiled,
+  unless the user set ``NUMBA_CPU_FEATURES`` or ``PLUGCAL_VECTOR_WIDTH=256``. The
+  results depend on the vector width in the last bits (which bonds fall in a loop's
+  scalar remainder), so they are reproducible for the same machine type and setting.
 """
 
 from __future__ import annotations
@@ -57,4 +65,30 @@ def _configure_numba_cache() -> None:
         pass
 
 
+def _configure_vector_width() -> None:
+    """Let LLVM use 512-bit vectors where the CPU has AVX-512 (see the module notes)."""
+    width = os.environ.get("PLUGCAL_VECTOR_WIDTH", "")
+    if width not in ("", "256", "512"):
+        from ..errors import PlugcalError
+
+        raise PlugcalError(f"PLUGCAL_VECTOR_WIDTH={width!r}: use 256 or 512 (bits)")
+    if os.environ.get("NUMBA_CPU_FEATURES") or width == "256":
+        return
+    import llvmlite.binding as ll
+
+    try:
+        features = ll.get_host_cpu_features()
+    except RuntimeError:  # pragma: no cover - LLVM cannot read this CPU's features
+        return
+    if not features.get("avx512f"):
+        return
+    # numba's setting, not the environment variable: a subprocess (a benchmark's
+    # PLUGCAL_VECTOR_WIDTH=256 run) must not inherit this process's choice. numba builds
+    # its code generator once, at the first @njit, after this module has run.
+    import numba.core.config as cfg
+
+    cfg.CPU_FEATURES = features.flatten() + ",-prefer-256-bit"
+
+
 _configure_numba_cache()
+_configure_vector_width()
