@@ -109,7 +109,7 @@ def main(argv=None):
     fresh(nb, bi, bj, st_v, in_v.view(np.uint8), p, s._pos, s._vel, s._omg, *common, frozen, work)
     asm = list(fresh.inspect_asm().values())[0]
     print("update pass assembly: " + ", ".join(f"{op} {len(re.findall(op, asm))}"
-                                               for op in ("vgatherqpd", "vsqrtpd", "vdivpd", "ymm")))
+                                               for op in ("vgatherqpd", "vsqrtpd", "vdivpd", "ymm", "zmm")))
 
 
 if __name__ == "__main__":

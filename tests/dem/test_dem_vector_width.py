@@ -23,8 +23,8 @@ def _env(**extra):
     return env
 
 
-PROBE = ("import plugcal.dem.settings, numba.core.config as c, numba; numba.njit(lambda: 0)(); "
-         "print(c.CPU_FEATURES or '')")
+PROBE = ("import plugcal.dem.settings; from numba.core.registry import cpu_target; "
+         "print(cpu_target.target_context.codegen().magic_tuple()[2])")
 
 
 @pytest.mark.parametrize("extra,lifted", [({}, HAS_AVX512),
@@ -36,6 +36,8 @@ def test_the_256_bit_preference_is_lifted_only_on_avx512_and_by_default(extra, l
     assert ("-prefer-256-bit" in out) == lifted
     if "NUMBA_CPU_FEATURES" in extra:
         assert out == "+avx2"                       # the user's own setting is kept
+    else:
+        assert ("+avx512f" in out) == HAS_AVX512      # the host's features otherwise
 
 
 def bond_loads(out):
@@ -70,9 +72,10 @@ def test_bond_loads_are_bitwise_equal_at_256_and_512_bits(tmp_path):
     """The vector width changes which bonds fall in a loop's scalar remainder; the
     remainder is compiled with the same contractions, so nothing changes in the results
     (the paper-scale puncture runs of docs/benchmarks.md agree to the last digit too)."""
-    import numba.core.config
+    import plugcal.dem.settings  # noqa: F401  (before numba builds its code generator)
+    from numba.core.registry import cpu_target
 
-    if "-prefer-256-bit" not in (numba.core.config.CPU_FEATURES or ""):
+    if "-prefer-256-bit" not in cpu_target.target_context.codegen().magic_tuple()[2]:
         pytest.skip("this process was not compiled for 512-bit vectors (user setting)")
     bond_loads(tmp_path / "wide.npz")
     code = f"import sys; sys.path.insert(0, {str(HERE)!r}); " \
@@ -91,3 +94,20 @@ def test_a_bad_width_is_a_one_line_error():
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [
         "plugcal: error: PLUGCAL_VECTOR_WIDTH='265': use 256 or 512 (bits)"]
+
+
+def test_each_code_generation_variant_has_its_own_cache(monkeypatch, tmp_path):
+    """Two variants compiling into one numba cache at once corrupt it: the directories differ."""
+    from plugcal.dem.settings import cache_dir, source_hash
+
+    monkeypatch.setenv("PLUGCAL_NUMBA_CACHE", str(tmp_path))
+    monkeypatch.delenv("NUMBA_CPU_FEATURES", raising=False)
+    monkeypatch.delenv("PLUGCAL_VECTOR_WIDTH", raising=False)
+    default = cache_dir()
+    monkeypatch.setenv("PLUGCAL_VECTOR_WIDTH", "256")
+    narrow = cache_dir()
+    monkeypatch.setenv("NUMBA_CPU_FEATURES", "+avx2")
+    user = cache_dir()
+    assert default == tmp_path / source_hash()
+    assert len({default, narrow, user}) == 3
+    assert {p.parent for p in (default, narrow, user)} == {tmp_path}

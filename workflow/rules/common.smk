@@ -14,7 +14,8 @@ from plugcal.dem import settings as dem_settings
 validate(config, "../schemas/config.schema.yaml", set_default=True)
 
 STAGES = ["screening", "ascent", "bbd", "verify"]
-KERNEL_HASH = dem_settings.source_hash()
+# the warm-up marker: engine sources and code-generation variant (settings.cache_dir)
+KERNEL_HASH = dem_settings.cache_dir().name
 # Python modules imported by scripts are invisible to Snakemake's code tracking: the
 # engine and puncture sources are declared as inputs of the DEM jobs instead.
 # Only the sources that change what a DEM job computes (not its CLI, docs or tests).

@@ -48,10 +48,24 @@ def source_hash() -> str:
 
 
 def cache_dir() -> Path:
-    """Directory for the numba cache of this exact engine source."""
+    """Directory for the numba cache of this exact engine source and code generation.
+
+    A non-default vector width or CPU feature string gets a directory of its own: numba
+    keeps such variants apart inside one cache, but two processes of different variants
+    compiling into it at the same time overwrite each other's files (a crash seen when a
+    benchmark ran both widths side by side), and the warm-up before parallel jobs only
+    covers its own variant.
+    """
     base = os.environ.get("PLUGCAL_NUMBA_CACHE")
     base = Path(base) if base else Path.home() / ".cache" / "plugcal" / "numba"
-    return base / source_hash()
+    user = os.environ.get("NUMBA_CPU_FEATURES")
+    if user:
+        variant = "-cpu" + hashlib.sha256(user.encode()).hexdigest()[:8]
+    elif os.environ.get("PLUGCAL_VECTOR_WIDTH") == "256":
+        variant = "-256"
+    else:
+        variant = ""
+    return base / (source_hash() + variant)
 
 
 def _configure_numba_cache() -> None:
