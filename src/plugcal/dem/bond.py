@@ -23,7 +23,8 @@ Breakage (checked after the update, on the undamped loads):
 Optional viscous bond damping (EDEM has none; default 0): a force/moment −2ζ√(m* K) v
 added to the *output* only, never to the stored elastic loads.
 
-Implementation: two passes, so that the arithmetic runs four bonds at a time (AVX2).
+Implementation: two passes, so that the arithmetic runs four (AVX2) or eight (AVX-512,
+see ``settings``) bonds at a time.
 
 1. :func:`update_bonds` is a ``prange`` loop in which every bond reads its particles'
    kinematics and writes only its own slots (its history and its loads, in the scratch
@@ -43,10 +44,11 @@ rebuild, moves the bonds broken since the last rebuild behind the intact ones: a
 block fails, the bond pass shrinks with it instead of sweeping dead bonds to the end of
 the stroke.
 
-Every bond is computed by the same arithmetic whatever the thread count, but a bond
-that falls in the scalar remainder of a thread's chunk may differ from its vectorised
-value in the last bit (fused multiply–add contraction); runs are bitwise reproducible
-for the same inputs and thread count.
+Every bond is computed by the same arithmetic whatever the thread count and vector
+width; the scalar remainder of a loop is compiled with the same contractions, and the
+loads at 256 and 512 bits have agreed bit for bit in every test and run so far
+(``tests/dem/test_dem_vector_width.py``). Runs are bitwise reproducible for the same
+inputs, thread count and vector width.
 """
 
 from __future__ import annotations

@@ -214,7 +214,7 @@ def _kicked(h, im, ii, rm, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz):
 
     Takes and returns scalars only: an inlined helper that takes arrays keeps numba's
     reference counting of them, two atomic NRT calls per array per particle per kick
-    (measured: ≈ 15 % of a bonded step).
+    (12 % of a bonded step's ``perf`` samples, ``benchmarks/perf_map.py``).
 
     Returns
     -------

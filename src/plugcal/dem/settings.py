@@ -18,8 +18,9 @@
   (``docs/benchmarks.md``). :func:`_configure_vector_width` therefore lifts that
   preference through numba's ``CPU_FEATURES`` setting before the first kernel is compiled,
   unless the user set ``NUMBA_CPU_FEATURES`` or ``PLUGCAL_VECTOR_WIDTH=256``. The
-  results depend on the vector width in the last bits (which bonds fall in a loop's
-  scalar remainder), so they are reproducible for the same machine type and setting.
+  width changes which bonds fall in a loop's scalar remainder; the remainder is compiled
+  with the same contractions, and the results at 256 and 512 bits have been identical
+  to the last bit in every test and paper-scale run (``docs/validation.md``).
 """
 
 from __future__ import annotations
