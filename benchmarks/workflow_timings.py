@@ -5,8 +5,11 @@
 Reads ``results/benchmarks/**/*.tsv`` (one per DEM job and specimen) and each DEM job's
 ``result.json`` (time step, steps, bonds), and prints two Markdown tables: per stage (jobs,
 summed and longest job wall time, DEM steps) and per DEM job. With ``--log`` (the
-captured output of ``make reproduce`` run under ``time``) it also prints the end-to-end
-wall time from the log's first and last Snakemake timestamps.
+captured output of ``make reproduce``, or Snakemake's own log under ``.snakemake/log``) it
+also prints the end-to-end wall time from the log's first and last timestamps and, per
+stage, the window from its first DEM job's start to its last one's end beside the
+summed job time: ``idle core-s`` = cores × window − summed job time is what the stage
+barrier and the job order cost.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results")
     ap.add_argument("--log", default=None)
+    ap.add_argument("--cores", type=int, default=2, help="cores of the run (for --log)")
     args = ap.parse_args(argv)
     res = Path(args.results)
     rows = []
@@ -49,10 +53,35 @@ def main(argv=None):
     cols = ["stage", "job", "bonds", "dt_s", "steps", "wall_s", "max_rss_mb", "max_force_n"]
     print(dem[cols].to_markdown(index=False, floatfmt=".4g"))
     if args.log:
-        stamps = re.findall(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]", Path(args.log).read_text(), flags=re.M)
-        if stamps:
-            t = [datetime.strptime(s, "%a %b %d %H:%M:%S %Y") for s in (stamps[0], stamps[-1])]
-            print(f"\nend to end (first to last Snakemake timestamp): {(t[1] - t[0]).total_seconds() / 60:.1f} min")
+        _log_windows(Path(args.log).read_text(), jobs, args.cores)
+
+
+def _log_windows(text, jobs, cores):
+    """End-to-end time and per-stage DEM windows from a Snakemake log."""
+    stamp = re.compile(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]$")
+    now, start, end, stage_of = None, {}, {}, {}
+    for line in text.splitlines():
+        m = stamp.match(line)
+        if m:
+            now = datetime.strptime(re.sub(" +", " ", m.group(1)), "%a %b %d %H:%M:%S %Y")
+        elif m := re.match(r"Job (\d+): Stage (\w+): DEM puncture run", line):
+            start[m.group(1)], stage_of[m.group(1)] = now, m.group(2)
+        elif m := re.search(r"Finished job(?:id)?:? (\d+)", line):
+            end[m.group(1)] = now
+    stamps = [datetime.strptime(re.sub(" +", " ", s), "%a %b %d %H:%M:%S %Y")
+              for s in re.findall(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]$", text, flags=re.M)]
+    if not stamps:
+        print("\n--log: no Snakemake timestamps found")
+        return
+    print(f"\nend to end (first to last Snakemake timestamp): {(stamps[-1] - stamps[0]).total_seconds() / 60:.1f} min")
+    rows = []
+    for stage in dict.fromkeys(stage_of.values()):
+        ids = [j for j, s in stage_of.items() if s == stage and j in end]
+        window = (max(end[j] for j in ids) - min(start[j] for j in ids)).total_seconds()
+        summed = jobs.loc[jobs["stage"] == stage, "wall_s"].sum()
+        rows.append({"stage": stage, "window_s": window, "sum_wall_s": summed,
+                     "idle_core_s": cores * window - summed})
+    print(pd.DataFrame(rows).round(0).to_markdown(index=False))
 
 
 if __name__ == "__main__":
