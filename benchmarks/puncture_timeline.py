@@ -36,12 +36,14 @@ def main(argv=None):
         rows.append((time.perf_counter(), sim.time, sim.step, sim.rebuilds, sim._nb,
                      int(sim.contacts), sim.lost_particles))
 
-    Simulation._record = noting
     cfg = read_yaml(args.config)
     materials, interactions = materials_from_config(cfg)
-    out = run_puncture(Block.load(args.block), BondParams.from_mapping(read_yaml(args.params)),
-                       puncture_spec_from_config(cfg), materials, interactions)
-    Simulation._record = record
+    Simulation._record = noting
+    try:
+        out = run_puncture(Block.load(args.block), BondParams.from_mapping(read_yaml(args.params)),
+                           puncture_spec_from_config(cfg), materials, interactions)
+    finally:
+        Simulation._record = record
     r = out["result"]
     print(f"peak {r['max_force_n']:.4f} N at {r['displacement_at_max_m'] * 1e3:.2f} mm, trigger at "
           f"t = {r['trigger_time_s']:.3f} s, {r['steps']} steps, {r['wall_seconds']:.1f} s wall")

@@ -59,17 +59,16 @@ def main(argv=None):
 def _log_windows(text, jobs, cores):
     """End-to-end time and per-stage DEM windows from a Snakemake log."""
     stamp = re.compile(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]$")
-    now, start, end, stage_of = None, {}, {}, {}
+    now, stamps, start, end, stage_of = None, [], {}, {}, {}
     for line in text.splitlines():
         m = stamp.match(line)
         if m:
             now = datetime.strptime(re.sub(" +", " ", m.group(1)), "%a %b %d %H:%M:%S %Y")
+            stamps.append(now)
         elif m := re.match(r"Job (\d+): Stage (\w+): DEM puncture run", line):
             start[m.group(1)], stage_of[m.group(1)] = now, m.group(2)
         elif m := re.search(r"Finished job(?:id)?:? (\d+)", line):
             end[m.group(1)] = now
-    stamps = [datetime.strptime(re.sub(" +", " ", s), "%a %b %d %H:%M:%S %Y")
-              for s in re.findall(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]$", text, flags=re.M)]
     if not stamps:
         print("\n--log: no Snakemake timestamps found")
         return
