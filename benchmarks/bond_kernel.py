@@ -14,12 +14,9 @@ update pass. The vector instructions in the update pass's assembly are counted.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import re
 import statistics
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -29,7 +26,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block  # noqa: E402
+from paper_block import bonded_block, engine_module_at  # noqa: E402
 
 from plugcal.dem import bond as vectorised  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
@@ -39,14 +36,7 @@ SCALAR_COMMIT = "755488c"
 
 def scalar_kernel():
     """``bond_forces`` of the scalar kernel, compiled from the git history."""
-    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{SCALAR_COMMIT}:src/plugcal/dem/bond.py"],
-                         check=True, capture_output=True, text=True).stdout
-    path = Path(tempfile.mkdtemp()) / "scalar_bond.py"
-    path.write_text(src.replace("from .settings import JIT", "from plugcal.dem.settings import JIT"))
-    spec = importlib.util.spec_from_file_location("scalar_bond", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.bond_forces
+    return engine_module_at(SCALAR_COMMIT, "bond").bond_forces
 
 
 def median_ns_per_bond(call, nb, repeat=300):

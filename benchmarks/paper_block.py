@@ -1,11 +1,16 @@
 """The engine benchmarks' common test object: the config's block, bonded at a contact radius.
 
-Imported by the scripts next to it (``from paper_block import bonded_block``).
+Imported by the scripts next to it (``from paper_block import bonded_block``), with
+:func:`engine_module_at`, an engine module as an older commit had it (for side-by-side
+timings against the code a change replaced).
 """
 
 from __future__ import annotations
 
+import importlib.util
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,3 +36,20 @@ def bonded_block(seed=20230617, config=ROOT / "config/config.yaml", contact_radi
                                  bonds=bonds, dt=dt))
     sim.form_bonds()
     return sim
+
+
+def engine_module_at(commit, name):
+    """``plugcal.dem.<name>`` as of ``commit``, loaded from git under another module name.
+
+    Its relative imports resolve to this checkout's ``plugcal.dem`` (the JIT settings, the
+    helpers it calls) and its kernels are compiled without the disk cache.
+    """
+    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{commit}:src/plugcal/dem/{name}.py"],
+                         check=True, capture_output=True, text=True).stdout
+    src = src.replace("from .", "from plugcal.dem.").replace("cache=CACHE", "cache=False")
+    path = Path(tempfile.mkdtemp()) / f"{name}_{commit}.py"
+    path.write_text(src)
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import time
 
-from plugcal.dem.simulation import Simulation
 from plugcal.io import read_yaml
 from plugcal.specimen.block import Block
 from plugcal.specimen.puncture import BondParams, run_puncture
@@ -29,21 +28,15 @@ def main(argv=None):
     ap.add_argument("--window", type=float, default=0.1, help="simulated seconds per row")
     args = ap.parse_args(argv)
     rows = []
-    record = Simulation._record
 
-    def noting(sim, mean_force):
-        record(sim, mean_force)
+    def noting(sim):
         rows.append((time.perf_counter(), sim.time, sim.step, sim.rebuilds, sim._nb,
                      int(sim.contacts), sim.lost_particles))
 
     cfg = read_yaml(args.config)
     materials, interactions = materials_from_config(cfg)
-    Simulation._record = noting
-    try:
-        out = run_puncture(Block.load(args.block), BondParams.from_mapping(read_yaml(args.params)),
-                           puncture_spec_from_config(cfg), materials, interactions)
-    finally:
-        Simulation._record = record
+    out = run_puncture(Block.load(args.block), BondParams.from_mapping(read_yaml(args.params)),
+                       puncture_spec_from_config(cfg), materials, interactions, on_record=noting)
     r = out["result"]
     print(f"peak {r['max_force_n']:.4f} N at {r['displacement_at_max_m'] * 1e3:.2f} mm, trigger at "
           f"t = {r['trigger_time_s']:.3f} s, {r['steps']} steps, {r['wall_seconds']:.1f} s wall")

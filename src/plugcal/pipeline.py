@@ -259,6 +259,35 @@ def block_seed(cfg, stage: str, run: int) -> int:
     return base
 
 
+def dem_job_priority(point: dict | None) -> float:
+    """Scheduling priority of one DEM job (Snakemake starts the highest first) [-].
+
+    Every DEM job (≥ 1) goes before a specimen that no DEM job needs yet (0,
+    :func:`block_job_priority`), so the later stages' specimens fill the cores that idle
+    at a stage's end instead of delaying the first DEM jobs. The screening jobs, whose
+    points the config fixes, go heaviest first (longest-processing-time order: the last
+    job of the stage is then a short one): the cost grows with the number of bonds, ~ the
+    contact radius cubed, and with the bond radius. In the paper-scale run the 8 runs at
+    X1 = 2.0 mm took 83–200 s and the 8 at 1.2 mm 32–51 s (``docs/benchmarks.md``).
+    The other stages' points are written by upstream jobs, after Snakemake has fixed
+    the priorities: they (``point`` None) keep priority 1.
+
+    Parameters
+    ----------
+    point : dict or None
+        A screening run's bond parameters (SI, as :func:`point_of`), or None.
+    """
+    if point is None:
+        return 1.0
+    return 1.0 + (point["contact_radius"] / 1e-3) ** 3 * point["bond_radius"] / 1e-3
+
+
+def block_job_priority(cfg, seed: int) -> int:
+    """Scheduling priority of one specimen job: the base specimen (which the screening
+    needs) first, the others when a core is free (see :func:`dem_job_priority`)."""
+    return 2 if int(seed) == int(cfg["seed"]) else 0
+
+
 def specimen_seeds(cfg) -> list[int]:
     """Every specimen seed the workflow uses, sorted."""
     seeds = {block_seed(cfg, stage, run) for stage in ("screening", "ascent", "bbd", "verify")

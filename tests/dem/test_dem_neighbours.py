@@ -27,6 +27,24 @@ def test_half_pairs_equal_brute_force(n, seed, box, rmax, skin, outside):
     assert np.all(pi < pj)
 
 
+def test_removed_particles_have_no_neighbours():
+    """Zero radius marks a particle removed from the domain: it is in no pair, even one
+    whose cut its partner's radius and the skin alone would reach."""
+    rng = np.random.default_rng(3)
+    n = 400
+    pos = rng.uniform(0, 12e-3, (n, 3))
+    rad = rng.uniform(0.8e-3, 1.2e-3, n)
+    removed = rng.random(n) < 0.15
+    rad[removed] = 0.0
+    pos[np.flatnonzero(removed)[:5]] = 0.0        # some parked together in a corner
+    pi, pj = half_pairs(pos, rad, 0.5e-3, np.zeros(3), np.full(3, 12e-3))
+    bi, bj = brute_force_pairs(pos, rad, 0.5e-3)
+    keep = ~removed[bi] & ~removed[bj]
+    assert len(pi) > 1000 and (~keep).sum() > 50
+    np.testing.assert_array_equal(pi, bi[keep])
+    np.testing.assert_array_equal(pj, bj[keep])
+
+
 def _sorted_pairs(draw_set):
     pairs = sorted({(min(a, b), max(a, b)) for a, b in draw_set if a != b})
     a = np.array([p[0] for p in pairs], np.int64)

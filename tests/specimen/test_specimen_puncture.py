@@ -56,8 +56,13 @@ def test_lost_particle_count_is_tracked(base_run):
 
 
 def test_deterministic(base_run, small_block, materials):
-    again = run_puncture(small_block, BASE, SPEC, *materials)
+    """The same run twice: the same curve (and ``on_record`` sees every force record)."""
+    seen = []
+    again = run_puncture(small_block, BASE, SPEC, *materials,
+                         on_record=lambda sim: seen.append((sim.time, sim.records[-1].time)))
     np.testing.assert_array_equal(again["curve"]["force_n"], base_run["curve"]["force_n"])
+    np.testing.assert_array_equal([t for t, _ in seen], again["curve"]["t_s"])
+    assert all(t == r for t, r in seen)
 
 
 @pytest.mark.parametrize("field", ["normal_stiffness", "bond_radius", "critical_normal_stress"])

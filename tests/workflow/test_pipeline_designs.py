@@ -72,3 +72,20 @@ def test_specimen_seed_of_every_run():
     assert pipeline.specimen_seeds(cfg) == sorted({base, base + 1, base + 2, base + 3} | {base + 100 + k for k in range(1, 5)})
     cfg["bbd"]["replicate_specimens"] = False
     assert pipeline.block_seed(cfg, "bbd", 17) == base
+
+
+def test_job_priorities_start_the_base_specimen_then_the_heavy_screening_runs():
+    """The base specimen before the other specimens, every DEM job before a specimen it
+    does not need, and the screening runs ordered by contact radius (then bond radius),
+    which ordered the measured run times of the paper-scale screening (docs/benchmarks.md)."""
+    cfg = json.loads(json.dumps(CONFIG))
+    base = cfg["seed"]
+    assert pipeline.block_job_priority(cfg, base) > pipeline.block_job_priority(cfg, base + 1) == 0
+    design = pipeline.screening_table(cfg)
+    prio = {r: pipeline.dem_job_priority(pipeline.point_of(design, cfg, r)) for r in design["run"]}
+    assert min(prio.values()) > 1.0 == pipeline.dem_job_priority(None) > 0
+    heavy_first = sorted(prio, key=prio.get, reverse=True)
+    x1 = design.set_index("run").loc[heavy_first, "X1"].to_numpy()
+    x6 = design.set_index("run").loc[heavy_first, "X6"].to_numpy()
+    assert (np.diff(x1) <= 0).all()                       # all X1 = 2.0 mm runs first
+    assert (np.diff(x6[:8]) <= 0).all() and x6[0] > x6[7]  # among them, R_B = 2.0 mm first

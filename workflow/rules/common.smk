@@ -66,6 +66,14 @@ def point_params_of(wildcards):
     return canonical(pipeline.point_of(SCREENING, config, int(wildcards.run)))
 
 
+def dem_priority(wildcards):
+    return pipeline.dem_job_priority(point_params_of(wildcards))
+
+
+def block_priority(wildcards):
+    return pipeline.block_job_priority(config, int(wildcards.seed))
+
+
 def block_of(wildcards):
     seed = pipeline.block_seed(config, wildcards.stage, int(wildcards.run))
     return f"results/blocks/seed{seed}.npz"

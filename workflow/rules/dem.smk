@@ -34,6 +34,7 @@ rule generate_block:
         "results/benchmarks/generate_block/seed{seed}.tsv"
     params:
         cfg=lambda wildcards: block_slice(),
+    priority: block_priority
     threads: 1
     resources:
         runtime=30,
@@ -62,6 +63,7 @@ rule dem_puncture:
         cfg=lambda wildcards: dem_slice(),
         point=point_params_of,
         figures=lambda wildcards: wildcards.stage == "verify" and wildcards.run == "001",
+    priority: dem_priority
     threads: 1
     resources:
         runtime=120,

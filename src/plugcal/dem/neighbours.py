@@ -49,16 +49,20 @@ def cell_grid(lo, hi, cell_size):
 
 @njit(cache=CACHE, **JIT)
 def _bin_particles(pos, lo, size, ncell):
+    """Cell of every particle and the particles sorted by cell (counting sort).
+
+    Returns ``(cell_of, start, items)``: the particles of cell ``c`` are
+    ``items[start[c]:start[c + 1]]``, in index order; cells are numbered x fastest.
+    """
     n = pos.shape[0]
     cell_of = np.empty(n, dtype=np.int64)
     nc = ncell[0] * ncell[1] * ncell[2]
     counts = np.zeros(nc + 1, dtype=np.int64)
     for i in range(n):
-        c = np.empty(3, dtype=np.int64)
-        for a in range(3):
-            k = int(math.floor((pos[i, a] - lo[a]) / size[a]))
-            c[a] = min(max(k, 0), ncell[a] - 1)
-        cell = (c[2] * ncell[1] + c[1]) * ncell[0] + c[0]
+        cx = min(max(int(math.floor((pos[i, 0] - lo[0]) / size[0])), 0), ncell[0] - 1)
+        cy = min(max(int(math.floor((pos[i, 1] - lo[1]) / size[1])), 0), ncell[1] - 1)
+        cz = min(max(int(math.floor((pos[i, 2] - lo[2]) / size[2])), 0), ncell[2] - 1)
+        cell = (cz * ncell[1] + cy) * ncell[0] + cx
         cell_of[i] = cell
         counts[cell + 1] += 1
     for c in range(nc):
@@ -94,6 +98,14 @@ def half_pairs(pos, rad, skin, lo, hi):
     -------
     pi, pj : int64 arrays
         Pair indices, lexicographically sorted, ``pi < pj``; length = number of pairs.
+
+    Notes
+    -----
+    The candidates' coordinates and radii are first copied in cell order, so that the
+    three cells of a stencil row are one contiguous stretch of memory, and a candidate is
+    appended without a branch (its index is always written, the count advances by the
+    test's outcome). Measured 2.4× faster than gathering each candidate's position by
+    its particle index with a branch per test (``docs/benchmarks.md``); same result.
     """
     n = pos.shape[0]
     rmax = 0.0
@@ -101,47 +113,48 @@ def half_pairs(pos, rad, skin, lo, hi):
         rmax = max(rmax, rad[i])
     ncell, size = cell_grid(lo, hi, 2.0 * rmax + skin)
     cell_of, start, items = _bin_particles(pos, lo, size, ncell)
+    ncx, ncy, ncz = ncell[0], ncell[1], ncell[2]
+    # candidates in cell order; a removed particle gets a radius that no cut can reach
+    xs = np.empty(n)
+    ys = np.empty(n)
+    zs = np.empty(n)
+    rs = np.empty(n)
+    for k in range(n):
+        j = items[k]
+        xs[k] = pos[j, 0]
+        ys[k] = pos[j, 1]
+        zs[k] = pos[j, 2]
+        rs[k] = rad[j] if rad[j] != 0.0 else -math.inf
     cap = max(16, 8 * n)
     pi = np.empty(cap, dtype=np.int64)
     pj = np.empty(cap, dtype=np.int64)
     count = 0
-    buf = np.empty(256, dtype=np.int64)
+    buf = np.empty(n + 1, dtype=np.int64)       # one slot per candidate: never overflows
     for i in range(n):
-        if rad[i] == 0.0:
+        ri = rad[i]
+        if ri == 0.0:
             continue          # a removed particle (parked, zero radius): no neighbours
         c = cell_of[i]
-        cx = c % ncell[0]
-        cy = (c // ncell[0]) % ncell[1]
-        cz = c // (ncell[0] * ncell[1])
+        cx = c % ncx
+        cy = (c // ncx) % ncy
+        cz = c // (ncx * ncy)
+        x0 = max(cx - 1, 0)
+        x1 = min(cx + 1, ncx - 1)
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        zi = pos[i, 2]
         nb = 0
-        for dz in range(-1, 2):
-            z = cz + dz
-            if z < 0 or z >= ncell[2]:
-                continue
-            for dy in range(-1, 2):
-                y = cy + dy
-                if y < 0 or y >= ncell[1]:
-                    continue
-                for dx in range(-1, 2):
-                    x = cx + dx
-                    if x < 0 or x >= ncell[0]:
-                        continue
-                    cell = (z * ncell[1] + y) * ncell[0] + x
-                    for k in range(start[cell], start[cell + 1]):
-                        j = items[k]
-                        if j <= i or rad[j] == 0.0:
-                            continue
-                        cut = rad[i] + rad[j] + skin
-                        ddx = pos[j, 0] - pos[i, 0]
-                        ddy = pos[j, 1] - pos[i, 1]
-                        ddz = pos[j, 2] - pos[i, 2]
-                        if ddx * ddx + ddy * ddy + ddz * ddz < cut * cut:
-                            if nb == buf.shape[0]:
-                                grown = np.empty(2 * nb, dtype=np.int64)
-                                grown[:nb] = buf
-                                buf = grown
-                            buf[nb] = j
-                            nb += 1
+        for z in range(max(cz - 1, 0), min(cz + 2, ncz)):
+            for y in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                row = (z * ncy + y) * ncx
+                for k in range(start[row + x0], start[row + x1 + 1]):
+                    j = items[k]
+                    cut = ri + rs[k] + skin
+                    ddx = xs[k] - xi
+                    ddy = ys[k] - yi
+                    ddz = zs[k] - zi
+                    buf[nb] = j
+                    nb += (j > i) & (cut > 0.0) & (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut)
         # insertion sort: neighbour counts are small
         for a in range(1, nb):
             v = buf[a]

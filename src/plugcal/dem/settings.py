@@ -48,25 +48,39 @@ def source_hash() -> str:
     return digest.hexdigest()[:12]
 
 
+def _codegen_variant() -> str:
+    """How this process's kernels are generated: ``""`` (the default: the widest vectors
+    the CPU has), ``"-256"`` (``PLUGCAL_VECTOR_WIDTH=256``) or ``"-cpu<hash>"`` (the
+    user's own ``NUMBA_CPU_FEATURES``, which takes precedence).
+
+    Raises
+    ------
+    PlugcalError
+        If ``PLUGCAL_VECTOR_WIDTH`` is set to anything but 256 or 512.
+    """
+    width = os.environ.get("PLUGCAL_VECTOR_WIDTH", "")
+    if width not in ("", "256", "512"):
+        from ..errors import PlugcalError
+
+        raise PlugcalError(f"PLUGCAL_VECTOR_WIDTH={width!r}: use 256 or 512 (bits)")
+    user = os.environ.get("NUMBA_CPU_FEATURES")
+    if user:
+        return "-cpu" + hashlib.sha256(user.encode()).hexdigest()[:8]
+    return "-256" if width == "256" else ""
+
+
 def cache_dir() -> Path:
     """Directory for the numba cache of this exact engine source and code generation.
 
-    A non-default vector width or CPU feature string gets a directory of its own: numba
-    keeps such variants apart inside one cache, but two processes of different variants
-    compiling into it at the same time overwrite each other's files (a crash seen when a
-    benchmark ran both widths side by side), and the warm-up before parallel jobs only
-    covers its own variant.
+    A non-default code-generation variant (:func:`_codegen_variant`) gets a directory of
+    its own: numba keeps such variants apart inside one cache, but two processes of
+    different variants compiling into it at the same time overwrite each other's files
+    (a crash seen when a benchmark ran both widths side by side), and the warm-up before
+    parallel jobs only covers its own variant.
     """
     base = os.environ.get("PLUGCAL_NUMBA_CACHE")
     base = Path(base) if base else Path.home() / ".cache" / "plugcal" / "numba"
-    user = os.environ.get("NUMBA_CPU_FEATURES")
-    if user:
-        variant = "-cpu" + hashlib.sha256(user.encode()).hexdigest()[:8]
-    elif os.environ.get("PLUGCAL_VECTOR_WIDTH") == "256":
-        variant = "-256"
-    else:
-        variant = ""
-    return base / (source_hash() + variant)
+    return base / (source_hash() + _codegen_variant())
 
 
 def _configure_numba_cache() -> None:
@@ -82,13 +96,8 @@ def _configure_numba_cache() -> None:
 
 def _configure_vector_width() -> None:
     """Let LLVM use 512-bit vectors where the CPU has AVX-512 (see the module notes)."""
-    width = os.environ.get("PLUGCAL_VECTOR_WIDTH", "")
-    if width not in ("", "256", "512"):
-        from ..errors import PlugcalError
-
-        raise PlugcalError(f"PLUGCAL_VECTOR_WIDTH={width!r}: use 256 or 512 (bits)")
-    if os.environ.get("NUMBA_CPU_FEATURES") or width == "256":
-        return
+    if _codegen_variant():
+        return           # 256 bits asked for, or the user's own CPU features
     import llvmlite.binding as ll
 
     try:

@@ -166,7 +166,7 @@ def _moving_average(y, window):
 
 
 def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials, interactions,
-                 progress=None, snapshot=None):
+                 progress=None, snapshot=None, on_record=None):
     """Run one virtual puncture test.
 
     Parameters
@@ -181,6 +181,9 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
         ``progress(fraction_of_stroke, eta_seconds)`` called about every 2 % of the stroke.
     snapshot : callable, optional
         ``snapshot(stage, sim)`` at the paper's Fig. 5 stages ``a``–``d``.
+    on_record : callable, optional
+        ``on_record(sim)`` after every force record (each ``spec.output_interval`` of
+        simulated time), e.g. to time the run along the stroke.
 
     Returns
     -------
@@ -222,10 +225,14 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
         snapshot("a", sim)
     sim.set_wall_velocity("cone", (0, 0, -spec.speed))
 
-    state = {"trigger_z": None, "phase": "down", "next_progress": 0.0, "snap_b": False}
+    state = {"trigger_z": None, "phase": "down", "next_progress": 0.0, "snap_b": False,
+             "records_seen": 0}
     travel_limit = height + spec.start_gap - 0.05 * height   # apex must trigger before this
 
     def control(s):
+        if on_record is not None and len(s.records) > state["records_seen"]:
+            state["records_seen"] = len(s.records)
+            on_record(s)
         z = float(s.wall_position("cone")[2])
         f = float(s.records[-1].wall_force_mean[s.wall_index("cone")][2]) if s.records else 0.0
         if state["phase"] == "down":
