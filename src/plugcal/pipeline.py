@@ -259,27 +259,40 @@ def block_seed(cfg, stage: str, run: int) -> int:
     return base
 
 
-def dem_job_priority(point: dict | None) -> float:
+def dem_job_priority(cfg, stage: str, run: int, point: dict | None = None) -> float:
     """Scheduling priority of one DEM job (Snakemake starts the highest first) [-].
 
     Every DEM job (≥ 1) goes before a specimen that no DEM job needs yet (0,
     :func:`block_job_priority`), so the later stages' specimens fill the cores that idle
-    at a stage's end instead of delaying the first DEM jobs. The screening jobs, whose
-    points the config fixes, go heaviest first (longest-processing-time order: the last
-    job of the stage is then a short one): the cost grows with the number of bonds, ~ the
-    contact radius cubed, and with the bond radius. In the paper-scale run the 8 runs at
-    X1 = 2.0 mm took 83–200 s and the 8 at 1.2 mm 32–51 s (``docs/benchmarks.md``).
-    The other stages' points are written by upstream jobs, after Snakemake has fixed
-    the priorities: they (``point`` None) keep priority 1.
+    at a stage's end instead of delaying the first DEM jobs. Within a stage the heavy
+    jobs go first (longest-processing-time order: the stage then ends on short jobs):
+
+    * screening, whose points the config fixes: by a cost proxy, the contact radius
+      cubed (the bond count) times the bond radius. In the paper-scale run the 8 runs at
+      X1 = 2.0 mm took 83–200 s and the 8 at 1.2 mm 32–51 s (``docs/benchmarks.md``);
+    * ascent, whose points an upstream job writes after Snakemake has fixed the
+      priorities: the two ends of the path first, then inwards. Along a straight path the
+      cost changes monotonically with X1 and X6, so its heaviest step is at one end (in
+      both paper-scale runs, step 1 took 200 s, the others 28–115 s);
+    * Box–Behnken and verification: 1 (their runs cost about the same).
 
     Parameters
     ----------
-    point : dict or None
-        A screening run's bond parameters (SI, as :func:`point_of`), or None.
+    cfg : dict
+        The workflow config.
+    stage : str
+        ``screening``, ``ascent``, ``bbd`` or ``verify``.
+    run : int
+        Run number (1-based).
+    point : dict, optional
+        A screening run's bond parameters (SI, as :func:`point_of`).
     """
-    if point is None:
-        return 1.0
-    return 1.0 + (point["contact_radius"] / 1e-3) ** 3 * point["bond_radius"] / 1e-3
+    if stage == "screening":
+        return 1.0 + (point["contact_radius"] / 1e-3) ** 3 * point["bond_radius"] / 1e-3
+    if stage == "ascent":
+        n = n_runs(cfg, "ascent")
+        return 1.0 + abs(int(run) - 0.5 * (n + 1)) / n
+    return 1.0
 
 
 def block_job_priority(cfg, seed: int) -> int:

@@ -74,16 +74,21 @@ def test_specimen_seed_of_every_run():
     assert pipeline.block_seed(cfg, "bbd", 17) == base
 
 
-def test_job_priorities_start_the_base_specimen_then_the_heavy_screening_runs():
+def test_job_priorities_start_the_base_specimen_then_the_heavy_runs():
     """The base specimen before the other specimens, every DEM job before a specimen it
-    does not need, and the screening runs ordered by contact radius (then bond radius),
-    which ordered the measured run times of the paper-scale screening (docs/benchmarks.md)."""
+    does not need, the screening runs ordered by contact radius (then bond radius), which
+    ordered the measured run times of the paper-scale screening (docs/benchmarks.md), and
+    the ascent from the ends of its path inwards."""
     cfg = json.loads(json.dumps(CONFIG))
     base = cfg["seed"]
     assert pipeline.block_job_priority(cfg, base) > pipeline.block_job_priority(cfg, base + 1) == 0
     design = pipeline.screening_table(cfg)
-    prio = {r: pipeline.dem_job_priority(pipeline.point_of(design, cfg, r)) for r in design["run"]}
-    assert min(prio.values()) > 1.0 == pipeline.dem_job_priority(None) > 0
+    prio = {r: pipeline.dem_job_priority(cfg, "screening", r, pipeline.point_of(design, cfg, r))
+            for r in design["run"]}
+    assert min(prio.values()) > 1.0 == pipeline.dem_job_priority(cfg, "bbd", 3) > 0
+    n = pipeline.n_runs(cfg, "ascent")
+    ascent = [pipeline.dem_job_priority(cfg, "ascent", r) for r in range(1, n + 1)]
+    assert n == 6 and ascent[0] == ascent[5] > ascent[1] == ascent[4] > ascent[2] == ascent[3] > 1.0
     heavy_first = sorted(prio, key=prio.get, reverse=True)
     x1 = design.set_index("run").loc[heavy_first, "X1"].to_numpy()
     x6 = design.set_index("run").loc[heavy_first, "X6"].to_numpy()

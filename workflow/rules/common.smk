@@ -67,7 +67,9 @@ def point_params_of(wildcards):
 
 
 def dem_priority(wildcards):
-    return pipeline.dem_job_priority(point_params_of(wildcards))
+    return pipeline.dem_job_priority(
+        config, wildcards.stage, int(wildcards.run), point_params_of(wildcards)
+    )
 
 
 def block_priority(wildcards):
