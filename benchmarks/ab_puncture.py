@@ -119,10 +119,13 @@ def main(argv=None):
         for _, env in versions:
             _warm_up(env)
         runs = {"base": [], "head": []}
+        cpus = sorted(os.sched_getaffinity(0))[:2]      # the first two cores we may use
+        if args.side_by_side and len(cpus) < 2:
+            raise SystemExit("ab_puncture: --side-by-side needs two cores")
         for k in range(args.rounds):
             if args.side_by_side:          # both at once; the cores swap every round
                 procs = [(name, _start(env, block, params, args.config, tmp / f"{name}{k}",
-                                       cpu=(c + k) % 2), tmp / f"{name}{k}")
+                                       cpu=cpus[(c + k) % 2]), tmp / f"{name}{k}")
                          for c, (name, env) in enumerate(versions)]
                 done = [(name, _result(p, out)) for name, p, out in procs]
             else:
