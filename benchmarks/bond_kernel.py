@@ -17,7 +17,6 @@ import argparse
 import re
 import statistics
 import sys
-import time
 from pathlib import Path
 
 import numba
@@ -26,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block, engine_module_at  # noqa: E402
+from paper_block import bonded_block, engine_module_at, median_us  # noqa: E402
 
 from plugcal.dem import bond as vectorised  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
@@ -37,15 +36,6 @@ SCALAR_COMMIT = "755488c"
 def scalar_kernel():
     """``bond_forces`` of the scalar kernel, compiled from the git history."""
     return engine_module_at(SCALAR_COMMIT, "bond").bond_forces
-
-
-def median_ns_per_bond(call, nb, repeat=300):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times) * 1e9 / nb
 
 
 def main(argv=None):
@@ -86,10 +76,10 @@ def main(argv=None):
         numba.set_num_threads(threads)
         rows = []
         for _ in range(3):
-            a = median_ns_per_bond(lambda: scalar(nb, bi, bj, st_s, in_s, p, s._pos, s._vel, s._omg, *common,
-                                                  frc_s, trq_s, frozen), nb)
-            b = median_ns_per_bond(lambda: vectorised.bond_forces(nb, bi, bj, st_v, in_v, p, s._pos, s._vel,
-                                                                  s._omg, *common, frc_v, trq_v, frozen, work), nb)
+            a = median_us(lambda: scalar(nb, bi, bj, st_s, in_s, p, s._pos, s._vel, s._omg, *common,
+                                         frc_s, trq_s, frozen), 300) * 1e3 / nb
+            b = median_us(lambda: vectorised.bond_forces(nb, bi, bj, st_v, in_v, p, s._pos, s._vel, s._omg,
+                                                         *common, frc_v, trq_v, frozen, work), 300) * 1e3 / nb
             rows.append((a, b))
         a, b = statistics.median(r[0] for r in rows), statistics.median(r[1] for r in rows)
         print(f"threads {threads}: scalar {a:.1f} ns/bond, vectorised {b:.1f} ns/bond, ratio {a / b:.2f} "

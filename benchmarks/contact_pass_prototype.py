@@ -22,9 +22,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numba
@@ -34,7 +32,7 @@ from numba import njit, prange
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block  # noqa: E402
+from paper_block import bonded_block, median_us  # noqa: E402
 
 from plugcal.dem.engine import T_DAMP, T_ESTAR, T_GSTAR, T_MUR, T_MUS, compute_forces  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
@@ -161,21 +159,13 @@ def main(argv=None):
           f"difference forces {rel(f_a, frc):.1e}, torques {rel(t_a, trq):.1e}, rolling {rel(r_a, rollm):.1e}, "
           f"history {rel(psh_a, sh.T):.1e}")
 
-    def median_us(f):
-        times = []
-        for _ in range(300):
-            t0 = time.perf_counter()
-            f()
-            times.append(time.perf_counter() - t0)
-        return statistics.median(times) * 1e6
-
     for _ in range(3):
-        a = median_us(lambda: production(s._pi, s._pj, psh0.copy()))
-        walls = median_us(lambda: production(empty, empty, psh_e))
-        copy = median_us(lambda: psh0.copy())
-        b = median_us(lambda: pair_forces(*pair_args, work, frc, trq, rollm, info))
+        a = median_us(lambda: production(s._pi, s._pj, psh0.copy()), 300)
+        walls = median_us(lambda: production(empty, empty, psh_e), 300)
+        copy = median_us(lambda: psh0.copy(), 300)
+        b = median_us(lambda: pair_forces(*pair_args, work, frc, trq, rollm, info), 300)
         print(f"pairs: production {a - walls - copy:.0f} us, two-pass {b:.0f} us "
-              f"(pass alone {median_us(lambda: update_pairs(*pair_args, work)):.0f} us)")
+              f"(pass alone {median_us(lambda: update_pairs(*pair_args, work), 300):.0f} us)")
     fresh = numba.njit(parallel=True, **JIT)(update_pairs.py_func)
     fresh(*pair_args, work)
     asm = list(fresh.inspect_asm().values())[0]

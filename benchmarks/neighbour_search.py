@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -25,21 +24,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block, engine_module_at  # noqa: E402
+from paper_block import bonded_block, engine_module_at, median_us  # noqa: E402
 
 from plugcal.dem import neighbours  # noqa: E402
 
 OLD_COMMIT = "b90eb50"
-
-
-def median_us(call, repeat=50):
-    call()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times) * 1e6
 
 
 def main(argv=None):
@@ -62,13 +51,13 @@ def main(argv=None):
         if not same:
             raise SystemExit("the two neighbour searches disagree")
     call = (s._pos, s._rad, s.skin, s._lo, s._hi)
-    rows = [(median_us(lambda: old.half_pairs(*call)), median_us(lambda: neighbours.half_pairs(*call)))
+    rows = [(median_us(lambda: old.half_pairs(*call), 50), median_us(lambda: neighbours.half_pairs(*call), 50))
             for _ in range(args.rounds)]
     a, b = statistics.median(r[0] for r in rows), statistics.median(r[1] for r in rows)
     pi, pj = neighbours.half_pairs(*call)
-    merge = median_us(lambda: neighbours.merge_history(s._pi, s._pj, s._psh, pi, pj))
+    merge = median_us(lambda: neighbours.merge_history(s._pi, s._pj, s._psh, pi, pj), 50)
     walls = median_us(lambda: neighbours.wall_candidates(s._pos, s._rad, s.skin, s._wkind, s._wgeom,
-                                                         s._wdisp, s._wactive))
+                                                         s._wdisp, s._wactive), 50)
     print(f"{s.n} particles, contact list: {OLD_COMMIT} {a:.0f} us, now {b:.0f} us, ratio {a / b:.2f} "
           f"(rounds: " + ", ".join(f"{x:.0f}/{y:.0f}" for x, y in rows) + ")")
     print(f"rest of a rebuild: history carry-over {merge:.0f} us, wall candidates {walls:.0f} us")

@@ -2,15 +2,17 @@
 
 Imported by the scripts next to it (``from paper_block import bonded_block``), with
 :func:`engine_module_at`, an engine module as an older commit had it (for side-by-side
-timings against the code a change replaced).
+timings against the code a change replaced), and :func:`median_us`, their timer.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,3 +55,14 @@ def engine_module_at(commit, name):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def median_us(call, repeat):
+    """Median wall time of ``call()`` over ``repeat`` calls after one untimed call [µs]."""
+    call()
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e6

@@ -11,7 +11,6 @@ scene's ``options.threads`` (the bond update pass; everything else is serial).
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -21,20 +20,10 @@ import numba
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block  # noqa: E402
+from paper_block import bonded_block, median_us  # noqa: E402
 
 from plugcal.dem.bond import bond_forces  # noqa: E402
 from plugcal.dem.engine import compute_forces  # noqa: E402
-
-
-def _median_us(f, n=200):
-    f()
-    times = []
-    for _ in range(n):
-        t = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times) * 1e6
 
 
 def main(argv=None):
@@ -61,9 +50,9 @@ def main(argv=None):
         return bond_forces(s._nb, s._bi, s._bj, s._bstate, s._bintact, s._bparams, s._pos, s._vel, s._omg,
                            s._rad, s._invm, s._invI, s._frc, s._trq, s.dt, s._bwork)
 
-    full = _median_us(forces(s._nb))
-    b = _median_us(bonds_only)
-    cw = _median_us(forces(0))
+    full = median_us(forces(s._nb), 200)
+    b = median_us(bonds_only, 200)
+    cw = median_us(forces(0), 200)
     rebuilds0 = s.rebuilds
     t0 = time.perf_counter()
     s.run(duration=2000 * s.dt)
