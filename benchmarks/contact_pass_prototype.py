@@ -1,27 +1,33 @@
-"""Experiment: the bond kernel's two-pass recipe applied to the Hertz–Mindlin pair loop.
+"""Experiment: the particle-pair loop as a compacted, vectorised sweep (not adopted).
 
-    .venv/bin/python benchmarks/contact_pass_prototype.py [--seed 20230617]
+    .venv/bin/python benchmarks/contact_pass_prototype.py [--rounds 9]
 
-A branch-free ``prange`` pass over the whole half pair list (structure-of-arrays spring
-history, Coulomb cap and clamp as selects, loads into a per-pair scratch array) and a
-serial scatter, against the production pair loop in ``engine.compute_forces`` on the
-paper-scale block bonded at X1 = 1.6 mm. Checks agreement (contacts, forces, torques,
-rolling-resistance magnitudes, spring history), then times both alternately (median of
-300 calls; the production time is the contact + wall evaluation minus the walls alone).
+The bond kernel's recipe applied to the Hertz–Mindlin pair loop of
+``engine.compute_forces``, over the *touching* entries only: a vectorised ``prange``
+pass flags every list entry (apart / touching / touching a fixed or removed body), a
+serial branch-free compaction collects the touching ones and resets the springs of the
+others, a vectorised pass evaluates the contact law (branch-free: both friction branches
+computed, one selected) into a structure-of-arrays scratch, and a serial scatter adds the
+loads to the bodies in list order. Each pair's arithmetic is the production expression,
+so on the paper-scale block bonded at X1 = 1.6 mm (walls off for the comparison, so that
+the summation order is the same) forces, torques, rolling-resistance magnitudes and
+springs are identical to the last bit. Then the pair part of both is timed alternately
+(median of 300 calls per round; production = contact + wall evaluation minus the walls
+alone).
 
-Result on the development machine (2026-12-15, a workflow sharing the machine): the
-pass is vectorised (gathers, packed square roots) and agrees to 3e-16, but the pair part
-only goes from ≈ 273 to ≈ 250–263 µs per step (13 166 list entries, 8 627 in contact):
-the scalar loop skips the 35–45 % of entries that are not in contact almost for free,
-while the vector pass computes every entry (≈ 13 ns each) and the scatter adds ≈ 6 ns.
-Not adopted. The next thing to try is compacting the touching entries first.
+Result (2026-12-16, docs/benchmarks.md): no faster, 260 against 255 µs per step (nine
+rounds). The flagging (35 µs) and the compaction (33 µs) of all 13 166 entries cost what
+the scalar loop spends skipping the non-touching ones; the vector pass over the 8 627
+touching pairs takes 102 µs (11.9 ns each) and the serial scatter ≈ 85 µs. The version
+of this script at a80a2a5 computed every entry, without the compaction: ≈ 10 % faster on
+the pair part at 512 bits, not bit-identical.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import re
+import statistics
 import sys
 from pathlib import Path
 
@@ -37,140 +43,290 @@ from paper_block import bonded_block, median_us  # noqa: E402
 from plugcal.dem.engine import T_DAMP, T_ESTAR, T_GSTAR, T_MUR, T_MUS, compute_forces  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
 
+
+@njit(inline="always", **JIT)
+def _hertz_mindlin_selects(delta, nx, ny, nz, vrx, vry, vrz, shx, shy, shz, e_star, g_star,
+                           damp, r_star, m_star, mu_s, dt, clamp_normal):
+    """``contact.hertz_mindlin`` with its two branches as selects (same expressions)."""
+    sqrt_rd = math.sqrt(r_star * delta)
+    kn = 2.0 * e_star * sqrt_rd
+    kt = 8.0 * g_star * sqrt_rd
+    fn_el = (2.0 / 3.0) * kn * delta
+    vn = vrx * nx + vry * ny + vrz * nz
+    fn = fn_el + damp * math.sqrt(kn * m_star) * vn
+    fn = 0.0 if clamp_normal and fn < 0.0 else fn
+    vtx = vrx - vn * nx
+    vty = vry - vn * ny
+    vtz = vrz - vn * nz
+    sn = shx * nx + shy * ny + shz * nz
+    shx = shx - sn * nx + vtx * dt
+    shy = shy - sn * ny + vty * dt
+    shz = shz - sn * nz + vtz * dt
+    fsx = -kt * shx
+    fsy = -kt * shy
+    fsz = -kt * shz
+    fs2 = fsx * fsx + fsy * fsy + fsz * fsz
+    fmax = mu_s * abs(fn)
+    slide = fs2 > fmax * fmax
+    scale = fmax / math.sqrt(fs2)
+    ct = damp * math.sqrt(kt * m_star)
+    ftx = fsx * scale if slide else fsx - ct * vtx
+    fty = fsy * scale if slide else fsy - ct * vty
+    ftz = fsz * scale if slide else fsz - ct * vtz
+    shx = shx * scale if slide else shx
+    shy = shy * scale if slide else shy
+    shz = shz * scale if slide else shz
+    return fn, fn_el, ftx, fty, ftz, shx, shy, shz
+
+
+# entry states written by flag_pairs
+APART, TOUCHING, INERT = 0, 1, 2
+# rows of the per-step scratch array: force on i, n x F_t (the torque per unit arm),
+# rolling-resistance magnitude per unit arm, new spring history, overlap-limit flag
+W_FX, W_FY, W_FZ, W_TX, W_TY, W_TZ, W_ROLL, W_SHX, W_SHY, W_SHZ, W_OVER = range(11)
+PAIR_WORK_WIDTH = 11
+
+
 @njit(parallel=True, **JIT)
-def update_pairs(pi, pj, sh, pos, vel, omg, rad, invm, mat, mtab, dt, clamp, max_overlap, work):
-    np_ = pi.shape[0]
-    clampf = 1.0 if clamp else 0.0
-    for p in prange(np_):
-        i = pi[p]; j = pj[p]
-        ri = rad[i]; rj = rad[j]
-        dx = pos[j, 0] - pos[i, 0]; dy = pos[j, 1] - pos[i, 1]; dz = pos[j, 2] - pos[i, 2]
-        rsum = ri + rj
+def flag_pairs(pi, pj, pos, rad, invm, state):
+    """Write every list entry's state (``APART``, ``TOUCHING`` or ``INERT``) to ``state``.
+
+    Parameters
+    ----------
+    pi, pj : int arrays
+        The half list.
+    pos : (N, 3) float array
+        Positions [m].
+    rad, invm : (N,) float arrays
+        Radii [m] (0 = removed) and inverse masses [1/kg] (0 = fixed).
+    state : uint8 array, at least ``len(pi)`` long
+        Output.
+    """
+    for p in prange(pi.shape[0]):
+        i = pi[p]
+        j = pj[p]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        dz = pos[j, 2] - pos[i, 2]
+        rsum = rad[i] + rad[j]
+        apart = dx * dx + dy * dy + dz * dz >= rsum * rsum
+        inert = (invm[i] + invm[j] == 0.0) | (rad[i] == 0.0) | (rad[j] == 0.0)
+        state[p] = np.uint8(APART if apart else (INERT if inert else TOUCHING))
+
+
+@njit(**JIT)
+def _compact_touching(n, state, psh, touching):
+    """Indices of the ``TOUCHING`` entries among the first ``n`` into ``touching``; the
+    history of the ``APART`` ones reset. Returns their number."""
+    nt = 0
+    for p in range(n):
+        s = state[p]
+        touching[nt] = p            # kept only if counted (branch-free append)
+        nt += 1 if s == TOUCHING else 0
+        apart = s == APART
+        psh[p, 0] = 0.0 if apart else psh[p, 0]
+        psh[p, 1] = 0.0 if apart else psh[p, 1]
+        psh[p, 2] = 0.0 if apart else psh[p, 2]
+    return nt
+
+
+@njit(parallel=True, **JIT)
+def touching_loads(nt, touching, pi, pj, psh, pos, vel, omg, rad, invm, mat, mtab, dt,
+                   clamp_normal, max_overlap, work):
+    """Hertz–Mindlin loads of the first ``nt`` entries of ``touching`` into ``work``.
+
+    Parameters
+    ----------
+    nt : int
+        Number of touching entries.
+    touching : int array
+        Their list indices (from the compaction).
+    pi, pj, psh : the half list and its spring history [m] (read only here).
+    pos, vel, omg : (N, 3) float arrays
+        Positions [m], velocities [m/s], spins [rad/s].
+    rad, invm : (N,) float arrays
+        Radii [m], inverse masses [1/kg].
+    mat : int array
+        Material of every particle; ``mtab[mi, mj, T_*]`` the pair's parameters.
+    dt : float
+        Time step [s].
+    clamp_normal : bool
+        No attractive total normal force.
+    max_overlap : float
+        Overlap limit as a fraction of the smaller radius (flagged in ``W_OVER``).
+    work : (11, >= nt) float array
+        Output, rows ``W_*`` (column k for ``touching[k]``).
+    """
+    for k in prange(nt):
+        p = touching[k]
+        i = pi[p]
+        j = pj[p]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        dz = pos[j, 2] - pos[i, 2]
+        rsum = rad[i] + rad[j]
         d2 = dx * dx + dy * dy + dz * dz
         inv_sum = invm[i] + invm[j]
-        touch = (d2 < rsum * rsum) & (inv_sum != 0.0) & (ri * rj != 0.0)
         d = math.sqrt(d2)
         delta = rsum - d
-        inv_d = 1.0 / d
-        nx = dx * inv_d; ny = dy * inv_d; nz = dz * inv_d
+        nx = dx / d
+        ny = dy / d
+        nz = dz / d
+        ri = rad[i]
+        rj = rad[j]
+        # contact-point velocity of i relative to j: vi - vj + (ri wi + rj wj) x n
         sx = ri * omg[i, 0] + rj * omg[j, 0]
         sy = ri * omg[i, 1] + rj * omg[j, 1]
         sz = ri * omg[i, 2] + rj * omg[j, 2]
         vrx = vel[i, 0] - vel[j, 0] + sy * nz - sz * ny
         vry = vel[i, 1] - vel[j, 1] + sz * nx - sx * nz
         vrz = vel[i, 2] - vel[j, 2] + sx * ny - sy * nx
-        mi = mat[i]; mj = mat[j]
-        e_star = mtab[mi, mj, T_ESTAR]; g_star = mtab[mi, mj, T_GSTAR]; damp = mtab[mi, mj, T_DAMP]
-        mu_s = mtab[mi, mj, T_MUS]; mur = mtab[mi, mj, T_MUR]
-        r_star = ri * rj / rsum
-        m_star = 1.0 / inv_sum
-        # Hertz-Mindlin, branch-free
-        sqrt_rd = math.sqrt(r_star * abs(delta))
-        kn = 2.0 * e_star * sqrt_rd
-        kt = 8.0 * g_star * sqrt_rd
-        fn_el = (2.0 / 3.0) * kn * delta
-        vn = vrx * nx + vry * ny + vrz * nz
-        fn = fn_el + damp * math.sqrt(kn * m_star) * vn
-        fn = 0.0 if (clampf > 0.0) & (fn < 0.0) else fn
-        vtx = vrx - vn * nx; vty = vry - vn * ny; vtz = vrz - vn * nz
-        shx = sh[0, p]; shy = sh[1, p]; shz = sh[2, p]
-        sn = shx * nx + shy * ny + shz * nz
-        shx = shx - sn * nx + vtx * dt
-        shy = shy - sn * ny + vty * dt
-        shz = shz - sn * nz + vtz * dt
-        fsx = -kt * shx; fsy = -kt * shy; fsz = -kt * shz
-        fs2 = fsx * fsx + fsy * fsy + fsz * fsz
-        fmax = mu_s * abs(fn)
-        slide = fs2 > fmax * fmax
-        scale = fmax / math.sqrt(fs2) if slide else 1.0
-        ct = 0.0 if slide else damp * math.sqrt(kt * m_star)
-        ftx = fsx * scale - ct * vtx; fty = fsy * scale - ct * vty; ftz = fsz * scale - ct * vtz
-        shx *= scale; shy *= scale; shz *= scale
-        sh[0, p] = shx if touch else 0.0
-        sh[1, p] = shy if touch else 0.0
-        sh[2, p] = shz if touch else 0.0
-        tx = ny * ftz - nz * fty; ty = nz * ftx - nx * ftz; tz = nx * fty - ny * ftx
-        work[0, p] = -fn * nx + ftx if touch else 0.0
-        work[1, p] = -fn * ny + fty if touch else 0.0
-        work[2, p] = -fn * nz + ftz if touch else 0.0
-        work[3, p] = tx if touch else 0.0
-        work[4, p] = ty if touch else 0.0
-        work[5, p] = tz if touch else 0.0
-        work[6, p] = mur * fn_el if touch else 0.0
-        work[7, p] = 1.0 if touch else 0.0
-        work[8, p] = 1.0 if touch & (delta > max_overlap * min(ri, rj)) else 0.0
+        mi = mat[i]
+        mj = mat[j]
+        fn, fe, ftx, fty, ftz, shx, shy, shz = _hertz_mindlin_selects(
+            delta, nx, ny, nz, vrx, vry, vrz, psh[p, 0], psh[p, 1], psh[p, 2],
+            mtab[mi, mj, T_ESTAR], mtab[mi, mj, T_GSTAR], mtab[mi, mj, T_DAMP],
+            ri * rj / rsum, 1.0 / inv_sum, mtab[mi, mj, T_MUS], dt, clamp_normal)
+        work[W_FX, k] = -fn * nx + ftx
+        work[W_FY, k] = -fn * ny + fty
+        work[W_FZ, k] = -fn * nz + ftz
+        # torque of the tangential force: contact point at +ri n from i, -rj n from j
+        work[W_TX, k] = ny * ftz - nz * fty
+        work[W_TY, k] = nz * ftx - nx * ftz
+        work[W_TZ, k] = nx * fty - ny * ftx
+        work[W_ROLL, k] = mtab[mi, mj, T_MUR] * fe
+        work[W_SHX, k] = shx
+        work[W_SHY, k] = shy
+        work[W_SHZ, k] = shz
+        work[W_OVER, k] = 1.0 if delta > max_overlap * min(ri, rj) else 0.0
+
 
 @njit(**JIT)
-def pair_forces(pi, pj, sh, pos, vel, omg, rad, invm, mat, mtab, dt, clamp, max_overlap, work, frc, trq, rollm, info):
-    update_pairs(pi, pj, sh, pos, vel, omg, rad, invm, mat, mtab, dt, clamp, max_overlap, work)
-    contacts = 0.0
-    for p in range(pi.shape[0]):
-        i = pi[p]; j = pj[p]
-        contacts += work[7, p]
-        if work[8, p] > 0.0 and info[0] == 0:
-            info[0] = 3; info[2] = i; info[3] = j
-        fx = work[0, p]; fy = work[1, p]; fz = work[2, p]
-        frc[i, 0] += fx; frc[i, 1] += fy; frc[i, 2] += fz
-        frc[j, 0] -= fx; frc[j, 1] -= fy; frc[j, 2] -= fz
-        ri = rad[i]; rj = rad[j]
-        tx = work[3, p]; ty = work[4, p]; tz = work[5, p]
-        trq[i, 0] += ri * tx; trq[i, 1] += ri * ty; trq[i, 2] += ri * tz
-        trq[j, 0] += rj * tx; trq[j, 1] += rj * ty; trq[j, 2] += rj * tz
-        rollm[i] += work[6, p] * ri
-        rollm[j] += work[6, p] * rj
-    return int(contacts)
+def pair_scratch(capacity):
+    """Scratch arrays ``(state, touching, work)`` for lists of up to ``capacity`` entries.
+
+    Kept by the caller across steps: allocated every step, arrays of this size (about
+    1 MB at paper scale) were mapped and faulted in anew by the allocator.
+    """
+    return (np.empty(capacity, np.uint8), np.empty(capacity, np.int64),
+            np.empty((PAIR_WORK_WIDTH, capacity)))
+
+
+@njit(**JIT)
+def pair_forces(pi, pj, psh, pos, vel, omg, rad, invm, mat, mtab, dt, clamp_normal,
+                max_overlap, frc, trq, rollm, state, touching, work):
+    """Add the Hertz–Mindlin loads of every touching pair to ``frc``, ``trq``, ``rollm``.
+
+    Arguments as :func:`touching_loads`, with ``frc``/``trq`` (N, 3) the force [N] and
+    torque [N·m] accumulators, ``rollm`` (N,) the rolling-resistance torque magnitudes
+    [N·m], and ``state``, ``touching``, ``work`` from :func:`pair_scratch` (capacity at
+    least ``len(pi)``). ``psh`` is updated in place.
+
+    Returns
+    -------
+    tuple
+        ``(contacts, i, j)``: the number of pairs in contact and the first pair (in list
+        order) whose overlap exceeds ``max_overlap`` × the smaller radius, or (-1, -1).
+    """
+    flag_pairs(pi, pj, pos, rad, invm, state)
+    nt = _compact_touching(pi.shape[0], state, psh, touching)
+    touching_loads(nt, touching, pi, pj, psh, pos, vel, omg, rad, invm, mat, mtab, dt,
+                   clamp_normal, max_overlap, work)
+    over_i = -1
+    over_j = -1
+    for k in range(nt):
+        p = touching[k]
+        i = pi[p]
+        j = pj[p]
+        if work[W_OVER, k] > 0.0 and over_i < 0:
+            over_i = i
+            over_j = j
+        fx = work[W_FX, k]
+        fy = work[W_FY, k]
+        fz = work[W_FZ, k]
+        frc[i, 0] += fx
+        frc[i, 1] += fy
+        frc[i, 2] += fz
+        frc[j, 0] -= fx
+        frc[j, 1] -= fy
+        frc[j, 2] -= fz
+        ri = rad[i]
+        rj = rad[j]
+        tx = work[W_TX, k]
+        ty = work[W_TY, k]
+        tz = work[W_TZ, k]
+        trq[i, 0] += ri * tx
+        trq[i, 1] += ri * ty
+        trq[i, 2] += ri * tz
+        trq[j, 0] += rj * tx
+        trq[j, 1] += rj * ty
+        trq[j, 2] += rj * tz
+        roll = work[W_ROLL, k]
+        rollm[i] += roll * ri
+        rollm[j] += roll * rj
+        psh[p, 0] = work[W_SHX, k]
+        psh[p, 1] = work[W_SHY, k]
+        psh[p, 2] = work[W_SHZ, k]
+    return nt, over_i, over_j
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=20230617)
+    ap.add_argument("--rounds", type=int, default=9)
     args = ap.parse_args(argv)
     numba.set_num_threads(1)
     s = bonded_block(args.seed)
     s.set_wall_active("mould", False)
     s.run(duration=1e-3)
     empty = np.zeros(0, np.int64)
-    csh0 = s._csh.copy()
+    psh0, csh0 = s._psh.copy(), s._csh.copy()
 
     def production(pi, pj, psh):
-        s._csh[:] = csh0   # the wall springs advance on every call: start each from the same state
+        s._csh[:] = csh0   # the wall springs advance on every call: start each from one state
         return compute_forces(
             s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
             pi, pj, psh, 0, s._bi, s._bj, s._bstate, s._bintact, s._bwork, s._bparams, s._invI,
             s._wkind, s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref, s._cp, s._ck,
             s._csh, s._wforce, s._wtorque, s.dt, False, 5.0, s._info)
 
-    psh0 = s._psh.copy()
+    scratch = pair_scratch(len(s._pi))
+
+    def sweep(psh, frc, trq, rollm):
+        return pair_forces(s._pi, s._pj, psh, s._pos, s._vel, s._omg, s._rad, s._invm, s._mat, s._mtab,
+                           s.dt, False, 5.0, frc, trq, rollm, *scratch)
+
+    # bit-identity, walls off: gravity, then the pairs, in the same order in both
+    active = s._wactive.copy()
+    s._wactive[:] = False
     psh_a = psh0.copy()
     contacts_a, _ = production(s._pi, s._pj, psh_a)
-    f_a, t_a, r_a = s._frc.copy(), s._trq.copy(), s._rollm.copy()
-    psh_e = np.zeros((0, 3))
-    production(empty, empty, psh_e)                      # gravity and walls alone
-    sh = np.ascontiguousarray(psh0.T)
-    work = np.zeros((9, len(s._pi)))
-    frc, trq, rollm, info = s._frc.copy(), s._trq.copy(), s._rollm.copy(), np.zeros(5, np.int64)
-    pair_args = (s._pi, s._pj, sh, s._pos, s._vel, s._omg, s._rad, s._invm, s._mat, s._mtab, s.dt, False, 5.0)
-    contacts_b = pair_forces(*pair_args, work, frc, trq, rollm, info)
+    expected = (s._frc.copy(), s._trq.copy(), s._rollm.copy(), psh_a)
+    production(empty, empty, np.zeros((0, 3)))                  # gravity alone
+    frc, trq, rollm, psh_b = s._frc.copy(), s._trq.copy(), s._rollm.copy(), psh0.copy()
+    contacts_b, _, _ = sweep(psh_b, frc, trq, rollm)
+    same = all(np.array_equal(a, b) for a, b in zip(expected, (frc, trq, rollm, psh_b)))
+    s._wactive[:] = active
+    print(f"{s.n} particles, {len(s._pi)} pair-list entries, contacts {contacts_a} vs {contacts_b}; "
+          f"forces, torques, rolling, springs identical: {same}")
 
-    def rel(a, b):
-        return float(np.abs(a - b).max() / np.abs(a).max())
-
-    print(f"{s.n} particles, {len(s._pi)} pair-list entries; contacts {contacts_a} vs {contacts_b}; max rel. "
-          f"difference forces {rel(f_a, frc):.1e}, torques {rel(t_a, trq):.1e}, rolling {rel(r_a, rollm):.1e}, "
-          f"history {rel(psh_a, sh.T):.1e}")
-
-    for _ in range(3):
-        a = median_us(lambda: production(s._pi, s._pj, psh0.copy()), 300)
-        walls = median_us(lambda: production(empty, empty, psh_e), 300)
+    rows = []
+    for _ in range(args.rounds):
+        full = median_us(lambda: production(s._pi, s._pj, psh0.copy()), 300)
+        walls = median_us(lambda: production(empty, empty, np.zeros((0, 3))), 300)
         copy = median_us(lambda: psh0.copy(), 300)
-        b = median_us(lambda: pair_forces(*pair_args, work, frc, trq, rollm, info), 300)
-        print(f"pairs: production {a - walls - copy:.0f} us, two-pass {b:.0f} us "
-              f"(pass alone {median_us(lambda: update_pairs(*pair_args, work), 300):.0f} us)")
-    fresh = numba.njit(parallel=True, **JIT)(update_pairs.py_func)
-    fresh(*pair_args, work)
-    asm = list(fresh.inspect_asm().values())[0]
-    print("pair pass assembly: " + ", ".join(f"{op} {len(re.findall(op, asm))}"
-                                             for op in ("vgatherqpd", "vsqrtpd", "vdivpd")))
+        rows.append((full - walls - copy, median_us(lambda: sweep(psh0.copy(), frc, trq, rollm), 300) - copy))
+    a, b = (statistics.median(r[k] for r in rows) for k in (0, 1))
+    print(f"pair part: production loop {a:.0f} us, compacted sweep {b:.0f} us, ratio {a / b:.2f} "
+          "(rounds: " + ", ".join(f"{x:.0f}/{y:.0f}" for x, y in rows) + ")")
+    state, touching, work = scratch
+    t_flag = median_us(lambda: flag_pairs(s._pi, s._pj, s._pos, s._rad, s._invm, state), 300)
+    nt = _compact_touching(len(s._pi), state, psh0.copy(), touching)
+    t_compact = median_us(lambda: _compact_touching(len(s._pi), state, psh0.copy(), touching), 300) - copy
+    t_loads = median_us(lambda: touching_loads(nt, touching, s._pi, s._pj, psh0, s._pos, s._vel, s._omg,
+                                               s._rad, s._invm, s._mat, s._mtab, s.dt, False, 5.0, work), 300)
+    print(f"sweep steps: flag {t_flag:.0f} us, compaction {t_compact:.0f} us, contact law over "
+          f"{nt} touching pairs {t_loads:.0f} us ({t_loads * 1e3 / nt:.1f} ns each), the rest the scatter")
 
 
 if __name__ == "__main__":

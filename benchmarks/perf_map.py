@@ -2,6 +2,8 @@
 
     PLUGCAL_NUMBA_CACHE=$(mktemp -d) perf record -F 999 -o perf.data \\
         .venv/bin/python benchmarks/perf_map.py [--duration 0.1]
+    PLUGCAL_NUMBA_CACHE=$(mktemp -d) perf record -F 499 -o perf.data \\
+        .venv/bin/python benchmarks/perf_map.py --block B.npz --params P.yaml
     perf report -i perf.data --no-children --sort symbol
 
 ``perf`` cannot name JIT code by itself (numba's ``NUMBA_ENABLE_PROFILING`` registered
@@ -12,7 +14,8 @@ engine's kernels were compiled into (an empty numba cache is needed, hence the
 list). Each symbol is ``dispatcher::llvm_name``; helpers that LLVM emitted once per
 module (``NRT_incref``) are named after the first module that holds them, not their
 caller. The run: the config's specimen bonded at the paper's optimum, the mould removed,
-``--duration`` seconds simulated.
+``--duration`` seconds simulated; or, with ``--block`` and ``--params`` (a ``plugcal
+puncture`` parameter file), a whole puncture test on the config's protocol.
 """
 
 from __future__ import annotations
@@ -53,18 +56,38 @@ def jit_symbols():
     return sorted(found)
 
 
+def puncture(config, block, params):
+    """One puncture test of ``block`` at ``params`` on the protocol of ``config``."""
+    from plugcal.io import read_yaml
+    from plugcal.specimen.block import Block
+    from plugcal.specimen.puncture import BondParams, run_puncture
+    from plugcal.specimen.setup import materials_from_config, puncture_spec_from_config
+
+    cfg = read_yaml(config)
+    materials, interactions = materials_from_config(cfg)
+    result = run_puncture(Block.load(block), BondParams.from_mapping(read_yaml(params)),
+                          puncture_spec_from_config(cfg), materials, interactions)["result"]
+    print(f"peak {result['max_force_n']:.6f} N, {result['steps']} steps, "
+          f"{result['wall_seconds']:.1f} s", file=sys.stderr)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=str(ROOT / "config/config.yaml"))
     ap.add_argument("--duration", type=float, default=0.1, help="simulated seconds")
+    ap.add_argument("--block", help="specimen file: profile a whole puncture test of it")
+    ap.add_argument("--params", help="the puncture test's parameter file (with --block)")
     args = ap.parse_args(argv)
-    sim = bonded_block(config=args.config)
-    sim.set_wall_active("mould", False)
-    sim.run(duration=2e-3)
-    t0, s0 = time.perf_counter(), sim.step
-    sim.run(duration=args.duration)
-    print(f"{(time.perf_counter() - t0) / (sim.step - s0) * 1e6:.0f} us per step over "
-          f"{sim.step - s0} steps", file=sys.stderr)
+    if args.block:
+        puncture(args.config, args.block, args.params)
+    else:
+        sim = bonded_block(config=args.config)
+        sim.set_wall_active("mould", False)
+        sim.run(duration=2e-3)
+        t0, s0 = time.perf_counter(), sim.step
+        sim.run(duration=args.duration)
+        print(f"{(time.perf_counter() - t0) / (sim.step - s0) * 1e6:.0f} us per step over "
+              f"{sim.step - s0} steps", file=sys.stderr)
     symbols = jit_symbols()
     if not symbols:
         sys.exit("no JIT code to name: the kernels came from the numba cache "

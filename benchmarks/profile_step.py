@@ -1,10 +1,12 @@
 """Where a bonded puncture step spends its time: forces, bonds, contacts + walls.
 
     .venv/bin/python benchmarks/profile_step.py [--config config/config.yaml] [--seed 20230617] [--threads 1]
+        [--contact-radius 1.6e-3]
 
-Generates the config's block, bonds it at the paper's optimum (X1 = 1.6 mm), removes the
-mould, and times (median of 200 calls each) the full force evaluation, the bond kernel alone,
-and the contact + wall part alone, then one full velocity-Verlet step. ``--threads`` is the
+Generates the config's block, bonds it with the paper's optimum bond set at contact radius
+X1 (default 1.6 mm, the paper's optimum), removes the mould, and times (median of 200
+calls each) the full force evaluation, the bond kernel alone, and the contact + wall part
+alone, then one full velocity-Verlet step. ``--threads`` is the
 scene's ``options.threads`` (the bond update pass; everything else is serial).
 """
 
@@ -31,8 +33,9 @@ def main(argv=None):
     ap.add_argument("--config", default=str(ROOT / "config/config.yaml"))
     ap.add_argument("--seed", type=int, default=20230617)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--contact-radius", type=float, default=1.6e-3, help="X1 [m]")
     args = ap.parse_args(argv)
-    s = bonded_block(args.seed, args.config)
+    s = bonded_block(args.seed, args.config, contact_radius=args.contact_radius)
     s.scene.options.threads = args.threads
     numba.set_num_threads(args.threads)
     s.set_wall_active("mould", False)
