@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from plugcal.dem import BondModel, Interaction, Material, Output, Particles, Scene, Simulation
+from plugcal.dem import BondModel, Interaction, Material, Options, Output, Particles, Scene, Simulation
 from plugcal.dem.bond import bond_parameters
 from plugcal.dem.properties import bond_network_frequency, bond_time_limit
+from plugcal.errors import PlugcalError
 
 R, RHO = 1.0e-3, 395.0
 M = RHO * 4.0 / 3.0 * math.pi * R**3
@@ -70,3 +71,31 @@ def test_verlet_is_stable_just_below_the_limit_and_not_above():
     _, above = _run(1.05)
     assert below < 100.0                # energy-conserving network: bounded
     assert above > 1e6                  # the highest mode grows each step
+
+
+def _auto_dt(fraction):
+    x, v = _cluster()
+    mat = Material("m", RHO, 1.25e6, 0.43)
+    sc = Scene(materials=[mat], interactions=[Interaction("m", "m", 0.2, 0.65, 0.0)],
+               particles=Particles(x=x, r=R, v=v, contact_radius=1.4e-3, material="m"),
+               bonds=BondModel(10 * SN, 10 * ST, 1e9, 1e9, RB), gravity=(0, 0, 0), dt="auto",
+               duration=0.0, domain=((-1, -1, -1), (1, 1, 1)), output=Output(interval=0),
+               options=Options(auto_dt_bond_fraction=fraction))
+    sim = Simulation(sc)
+    return sim.dt, sim.dt_stable, sim.rayleigh_time
+
+
+def test_auto_time_step_takes_the_configured_fraction_of_the_bond_limit():
+    dt_half, limit, t_r = _auto_dt(0.5)
+    assert limit < 0.5 * t_r                        # bond-limited, as above
+    assert dt_half == pytest.approx(0.5 * limit, rel=1e-12)
+    dt, _, _ = _auto_dt(0.63)
+    assert dt == pytest.approx(0.63 * limit, rel=1e-12)
+    dt, _, _ = _auto_dt(0.99)                       # capped by 0.2 x Rayleigh time
+    assert dt == pytest.approx(min(0.99 * limit, 0.2 * t_r), rel=1e-12)
+
+
+@pytest.mark.parametrize("fraction", [0.0, 1.0, -0.5, 2.0])
+def test_auto_time_step_fraction_outside_zero_one_is_refused(fraction):
+    with pytest.raises(PlugcalError, match="auto_dt_bond_fraction must be in"):
+        Options(auto_dt_bond_fraction=fraction)

@@ -116,3 +116,10 @@ def test_cli_puncture_and_error_paths(small_block, tmp_path):
     assert done.returncode == 2
     assert done.stderr.count("\n") == 1 and "not a valid block file" in done.stderr
     assert not out2.exists()
+
+
+@pytest.mark.parametrize("fraction", [0.0, 1.0])
+def test_time_step_fraction_outside_zero_one_is_refused(fraction):
+    spec = dataclasses.replace(SPEC, dt="auto", dt_bond_fraction=fraction)
+    with pytest.raises(PlugcalError, match="puncture.dt_bond_fraction must be in"):
+        spec.validate()

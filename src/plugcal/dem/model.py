@@ -321,6 +321,9 @@ class Options:
         Threads of the bond update pass (numba ``prange``); contacts, walls and the
         integration stay serial. One by default: the workflow runs one job per core.
         Results agree between thread counts to round-off, not bit for bit.
+    auto_dt_bond_fraction : float
+        ``dt: auto`` takes this fraction of the bond network's stability limit 2/ω_max
+        (or 0.2 × the Rayleigh time, if smaller); in (0, 1).
     """
 
     clamp_normal_force: bool = False
@@ -328,6 +331,7 @@ class Options:
     skin: float | None = None
     lost_particles: str = "error"
     threads: int = 1
+    auto_dt_bond_fraction: float = 0.5
 
     def __post_init__(self):
         if self.lost_particles not in ("error", "remove"):
@@ -336,6 +340,9 @@ class Options:
             raise PlugcalError("options.max_overlap_fraction must be > 0")
         if isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1:
             raise PlugcalError(f"options.threads must be an integer >= 1, got {self.threads!r}")
+        if not 0.0 < self.auto_dt_bond_fraction < 1.0:
+            raise PlugcalError("options.auto_dt_bond_fraction must be in (0, 1), got "
+                               f"{self.auto_dt_bond_fraction!r}")
 
 
 @dataclass

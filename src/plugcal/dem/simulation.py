@@ -26,9 +26,9 @@ from .properties import (bond_network_frequency, bond_time_limit, damping_factor
                          effective_shear, effective_youngs, rayleigh_time)
 from .walls import CONE, GEOM_WIDTH, PLANE
 
-#: ``dt: auto`` = min(AUTO_RAYLEIGH_FRACTION × Rayleigh time, AUTO_BOND_FRACTION × bond limit)
+#: ``dt: auto`` = min(AUTO_RAYLEIGH_FRACTION × Rayleigh time,
+#: ``options.auto_dt_bond_fraction`` × bond limit)
 AUTO_RAYLEIGH_FRACTION = 0.2
-AUTO_BOND_FRACTION = 0.5
 
 
 class SimulationError(PlugcalError):
@@ -262,7 +262,8 @@ class Simulation:
             bi, bj = half_pairs(self._pos, self._crad, 0.0, self._lo, self._hi)
             bond_limit = self._bond_limit(bi, bj)
             self.dt_stable = min(t_r, bond_limit)
-        self.dt_auto = min(AUTO_RAYLEIGH_FRACTION * t_r, AUTO_BOND_FRACTION * bond_limit)
+        self.dt_auto = min(AUTO_RAYLEIGH_FRACTION * t_r,
+                           sc.options.auto_dt_bond_fraction * bond_limit)
         if sc.dt == "auto":
             self.dt = self.dt_auto
         else:

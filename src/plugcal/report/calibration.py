@@ -92,12 +92,13 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _time_step_row(dt, used) -> dict:
+def _time_step_row(dt, used, bond_fraction=0.5) -> dict:
     """The assumptions-table row of the time step, with the values the DEM jobs used [s]."""
     span = f"{min(used):.3g}–{max(used):.3g} s over {len(used)} DEM runs" if used else "no runs"
     if dt == "auto":
         return {"item": "time step", "value": f"auto per design point: {span}",
-                "why": "min(0.2 x Rayleigh time, 0.5 x the bond network's exact stability limit 2/omega_max); at the paper's optimum the peak is within 0.4 % of its value at dt = 5e-6 s (docs/puncture.md)"}
+                "why": f"min(0.2 x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max); at the paper's optimum the peak is within 0.4 % of its value at dt = 5e-6 s"
+                       + (" with 0.5" if bond_fraction != 0.5 else "") + " (docs/puncture.md)"}
     return {"item": "time step", "value": f"{float(dt):g} s", "why": f"fixed in the config ({span})"}
 
 
@@ -153,7 +154,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
          "why": "the paper gives no probe geometry"},
         {"item": "force protocol", "value": f"cone reaction averaged per {p['output_interval']*1e3:g} ms, smoothed over {p['smoothing_stroke']*1e3:g} mm of stroke; max over the forward stroke",
          "why": "DEM force noise would otherwise inflate the maximum; raw and 10 Hz-sampled maxima are reported too"},
-        _time_step_row(p["dt"], timings["dt_s"].tolist() if len(timings) else []),
+        _time_step_row(p["dt"], timings["dt_s"].tolist() if len(timings) else [],
+                       p.get("dt_bond_fraction", 0.5)),
         {"item": "bond model switches", "value": f"normal stress {p['normal_stress']}, bond damping {p['bond_damping_ratio']:g}, normal-force clamp {p['clamp_normal_force']}",
          "why": "EDEM-parity defaults (see docs/validation.md)"},
         {"item": "'dynamic friction' of Table 1", "value": "EDEM rolling friction (standard, constant torque)", "why": "EDEM pairs have e, μs, μr only"},
