@@ -45,14 +45,20 @@ def _cluster(seed=4, n_side=3):
     return x, v
 
 
-def _run(dt_factor):
+def _simulation(auto_dt_bond_fraction=0.5):
+    """The cluster with stiff bonds to its contact-radius neighbours, ``dt: auto``."""
     x, v = _cluster()
     mat = Material("m", RHO, 1.25e6, 0.43)
-    sc = Scene(materials=[mat], interactions=[Interaction("m", "m", 0.2, 0.65, 0.0)],
-               particles=Particles(x=x, r=R, v=v, contact_radius=1.4e-3, material="m"),
-               bonds=BondModel(10 * SN, 10 * ST, 1e9, 1e9, RB), gravity=(0, 0, 0), dt="auto",
-               duration=0.0, domain=((-1, -1, -1), (1, 1, 1)), output=Output(interval=0))
-    sim = Simulation(sc)
+    return Simulation(Scene(
+        materials=[mat], interactions=[Interaction("m", "m", 0.2, 0.65, 0.0)],
+        particles=Particles(x=x, r=R, v=v, contact_radius=1.4e-3, material="m"),
+        bonds=BondModel(10 * SN, 10 * ST, 1e9, 1e9, RB), gravity=(0, 0, 0), dt="auto",
+        duration=0.0, domain=((-1, -1, -1), (1, 1, 1)), output=Output(interval=0),
+        options=Options(auto_dt_bond_fraction=auto_dt_bond_fraction)))
+
+
+def _run(dt_factor):
+    sim = _simulation()
     sim.form_bonds()
     limit = sim.dt_stable
     assert limit < 0.5 * sim.rayleigh_time          # the bond network sets the limit here
@@ -74,14 +80,7 @@ def test_verlet_is_stable_just_below_the_limit_and_not_above():
 
 
 def _auto_dt(fraction):
-    x, v = _cluster()
-    mat = Material("m", RHO, 1.25e6, 0.43)
-    sc = Scene(materials=[mat], interactions=[Interaction("m", "m", 0.2, 0.65, 0.0)],
-               particles=Particles(x=x, r=R, v=v, contact_radius=1.4e-3, material="m"),
-               bonds=BondModel(10 * SN, 10 * ST, 1e9, 1e9, RB), gravity=(0, 0, 0), dt="auto",
-               duration=0.0, domain=((-1, -1, -1), (1, 1, 1)), output=Output(interval=0),
-               options=Options(auto_dt_bond_fraction=fraction))
-    sim = Simulation(sc)
+    sim = _simulation(fraction)
     return sim.dt, sim.dt_stable, sim.rayleigh_time
 
 

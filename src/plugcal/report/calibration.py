@@ -97,8 +97,10 @@ def _time_step_row(dt, used, bond_fraction=0.5) -> dict:
     span = f"{min(used):.3g}–{max(used):.3g} s over {len(used)} DEM runs" if used else "no runs"
     if dt == "auto":
         return {"item": "time step", "value": f"auto per design point: {span}",
-                "why": f"min(0.2 x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max); at the paper's optimum the peak is within 0.4 % of its value at dt = 5e-6 s"
-                       + (" with 0.5" if bond_fraction != 0.5 else "") + " (docs/puncture.md)"}
+                "why": f"min(0.2 x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max). "
+                       "Converged at the paper's optimum (within 0.4 % of dt = 5e-6 s); at the Box-Behnken centre (Rayleigh-limited) 1e-5 s agrees to 0.3 %, 5e-6 s gives +4 % (open); "
+                       "at the stiffest screening corners 0.5 x the limit is not converged (screening run 10: 37 % low against 0.35 and 0.25 x), "
+                       "which moves the ascent's third factor (docs/puncture.md, docs/comparison.md)"}
     return {"item": "time step", "value": f"{float(dt):g} s", "why": f"fixed in the config ({span})"}
 
 
