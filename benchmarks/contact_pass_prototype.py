@@ -38,9 +38,9 @@ from numba import njit, prange
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block, median_us  # noqa: E402
+from paper_block import bonded_block, force_evaluation, median_us  # noqa: E402
 
-from plugcal.dem.engine import T_DAMP, T_ESTAR, T_GSTAR, T_MUR, T_MUS, compute_forces  # noqa: E402
+from plugcal.dem.engine import T_DAMP, T_ESTAR, T_GSTAR, T_MUR, T_MUS  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
 
 
@@ -284,11 +284,7 @@ def main(argv=None):
 
     def production(pi, pj, psh):
         s._csh[:] = csh0   # the wall springs advance on every call: start each from one state
-        return compute_forces(
-            s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
-            pi, pj, psh, 0, s._bi, s._bj, s._bstate, s._bintact, s._bwork, s._bparams, s._invI,
-            s._wkind, s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref, s._cp, s._ck,
-            s._csh, s._wforce, s._wtorque, s.dt, False, 5.0, s._info)
+        return force_evaluation(s, nbonds=0, pairs=(pi, pj, psh))
 
     scratch = pair_scratch(len(s._pi))
 

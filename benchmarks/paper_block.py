@@ -1,8 +1,10 @@
 """The engine benchmarks' common test object: the config's block, bonded at a contact radius.
 
 Imported by the scripts next to it (``from paper_block import bonded_block``), with
-:func:`engine_module_at`, an engine module as an older commit had it (for side-by-side
-timings against the code a change replaced), and :func:`median_us`, their timer.
+:func:`force_evaluation` and :func:`bond_evaluation`, one call of the engine's force pass
+or bond kernel on a simulation's own arrays, :func:`engine_module_at`, an engine module as
+an older commit had it (for side-by-side timings against the code a change replaced), and
+:func:`median_us`, their timer.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from plugcal.dem import BondModel, Simulation  # noqa: E402
+from plugcal.dem.bond import bond_forces  # noqa: E402
+from plugcal.dem.engine import compute_forces  # noqa: E402
 from plugcal.io import read_yaml  # noqa: E402
 from plugcal.specimen.block import block_scene, generate_block  # noqa: E402
 from plugcal.specimen.setup import block_spec_from_config, materials_from_config  # noqa: E402
@@ -38,6 +42,25 @@ def bonded_block(seed=20230617, config=ROOT / "config/config.yaml", contact_radi
                                  bonds=bonds, dt=dt))
     sim.form_bonds()
     return sim
+
+
+def force_evaluation(s, nbonds=None, pairs=None, dt=None):
+    """One ``engine.compute_forces`` call on the arrays of the simulation ``s``: its
+    ``nbonds`` first bonds (all by default), its pair list or ``pairs`` = (pi, pj, psh),
+    its time step or ``dt`` [s]. Returns what the kernel returns."""
+    pi, pj, psh = (s._pi, s._pj, s._psh) if pairs is None else pairs
+    return compute_forces(
+        s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
+        pi, pj, psh, s._nb if nbonds is None else nbonds, s._bi, s._bj, s._bstate, s._bintact, s._bwork,
+        s._bparams, s._invI, s._wkind, s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref,
+        s._cp, s._ck, s._csh, s._wforce, s._wtorque, s.dt if dt is None else dt,
+        s.scene.options.clamp_normal_force, s.scene.options.max_overlap_fraction, s._info)
+
+
+def bond_evaluation(s, dt=None):
+    """One ``bond.bond_forces`` call (the bond kernel alone) on the simulation ``s``."""
+    return bond_forces(s._nb, s._bi, s._bj, s._bstate, s._bintact, s._bparams, s._pos, s._vel, s._omg,
+                       s._rad, s._invm, s._invI, s._frc, s._trq, s.dt if dt is None else dt, s._bwork)
 
 
 def engine_module_at(commit, name):

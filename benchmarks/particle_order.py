@@ -26,11 +26,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import PAPER_OPTIMUM, median_us  # noqa: E402
+from paper_block import PAPER_OPTIMUM, bond_evaluation, force_evaluation, median_us  # noqa: E402
 
 from plugcal.dem import Simulation  # noqa: E402
-from plugcal.dem.bond import bond_forces  # noqa: E402
-from plugcal.dem.engine import compute_forces  # noqa: E402
 from plugcal.io import read_yaml  # noqa: E402
 from plugcal.specimen.block import block_scene, generate_block  # noqa: E402
 from plugcal.specimen.setup import block_spec_from_config, materials_from_config  # noqa: E402
@@ -69,24 +67,14 @@ def main(argv=None):
         print(f"{name}: {s.n} particles, {s._nb} bonds, mean |x_k+1 - x_k|_1 = {gap * 1e3:.1f} mm")
         sims[name] = s
 
-    def forces(s):
-        return lambda: compute_forces(
-            s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
-            s._pi, s._pj, s._psh, s._nb, s._bi, s._bj, s._bstate, s._bintact, s._bwork, s._bparams, s._invI,
-            s._wkind, s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref, s._cp, s._ck,
-            s._csh, s._wforce, s._wtorque, 1e-12, False, 5.0, s._info)
-
-    def bonds(s):
-        return lambda: bond_forces(s._nb, s._bi, s._bj, s._bstate, s._bintact, s._bparams, s._pos, s._vel,
-                                   s._omg, s._rad, s._invm, s._invI, s._frc, s._trq, 1e-12, s._bwork)
-
     times = {name: [] for name in sims}
     for _ in range(args.rounds):
         for name, s in sims.items():
             t0, n0 = time.perf_counter(), s.step
             s.run(duration=1000 * s.dt)
             step = (time.perf_counter() - t0) / (s.step - n0) * 1e6
-            times[name].append((median_us(forces(s), 200), median_us(bonds(s), 200), step))
+            times[name].append((median_us(lambda: force_evaluation(s, dt=1e-12), 200),
+                                 median_us(lambda: bond_evaluation(s, dt=1e-12), 200), step))
     for name, rows in times.items():
         f, b, st = (statistics.median(r[k] for r in rows) for k in range(3))
         print(f"{name}: force evaluation {f:.0f} us, bond kernel {b:.0f} us, full step {st:.0f} us "

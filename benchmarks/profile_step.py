@@ -22,10 +22,7 @@ import numba
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block, median_us  # noqa: E402
-
-from plugcal.dem.bond import bond_forces  # noqa: E402
-from plugcal.dem.engine import compute_forces  # noqa: E402
+from paper_block import bond_evaluation, bonded_block, force_evaluation, median_us  # noqa: E402
 
 
 def main(argv=None):
@@ -41,21 +38,9 @@ def main(argv=None):
     s.set_wall_active("mould", False)
     s.run(duration=1e-3)
 
-    def forces(nb):
-        return lambda: compute_forces(
-            s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
-            s._pi, s._pj, s._psh, nb, s._bi, s._bj, s._bstate, s._bintact, s._bwork, s._bparams, s._invI,
-            s._wkind,
-            s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref, s._cp, s._ck, s._csh,
-            s._wforce, s._wtorque, s.dt, False, 5.0, s._info)
-
-    def bonds_only():
-        return bond_forces(s._nb, s._bi, s._bj, s._bstate, s._bintact, s._bparams, s._pos, s._vel, s._omg,
-                           s._rad, s._invm, s._invI, s._frc, s._trq, s.dt, s._bwork)
-
-    full = median_us(forces(s._nb), 200)
-    b = median_us(bonds_only, 200)
-    cw = median_us(forces(0), 200)
+    full = median_us(lambda: force_evaluation(s), 200)
+    b = median_us(lambda: bond_evaluation(s), 200)
+    cw = median_us(lambda: force_evaluation(s, nbonds=0), 200)
     rebuilds0 = s.rebuilds
     t0 = time.perf_counter()
     s.run(duration=2000 * s.dt)
