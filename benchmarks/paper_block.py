@@ -4,7 +4,7 @@ Imported by the scripts next to it (``from paper_block import bonded_block``), w
 :func:`force_evaluation` and :func:`bond_evaluation`, one call of the engine's force pass
 or bond kernel on a simulation's own arrays, :func:`engine_module_at`, an engine module as
 an older commit had it (for side-by-side timings against the code a change replaced), and
-:func:`median_us`, their timer.
+:func:`median_us`, their timer, and :func:`puncture`, one whole puncture test.
 """
 
 from __future__ import annotations
@@ -24,8 +24,10 @@ from plugcal.dem import BondModel, Simulation  # noqa: E402
 from plugcal.dem.bond import bond_forces  # noqa: E402
 from plugcal.dem.engine import compute_forces  # noqa: E402
 from plugcal.io import read_yaml  # noqa: E402
-from plugcal.specimen.block import block_scene, generate_block  # noqa: E402
-from plugcal.specimen.setup import block_spec_from_config, materials_from_config  # noqa: E402
+from plugcal.specimen.block import Block, block_scene, generate_block  # noqa: E402
+from plugcal.specimen.puncture import BondParams, run_puncture  # noqa: E402
+from plugcal.specimen.setup import (block_spec_from_config, materials_from_config,  # noqa: E402
+                                    puncture_spec_from_config)
 
 #: the paper's optimum bond set (S_n, S_t [N/m³], σ_c, τ_c [Pa], R_B [m])
 PAPER_OPTIMUM = BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3)
@@ -42,6 +44,19 @@ def bonded_block(seed=20230617, config=ROOT / "config/config.yaml", contact_radi
                                  bonds=bonds, dt=dt))
     sim.form_bonds()
     return sim
+
+
+def puncture(config, block, params, **hooks):
+    """One puncture test as a workflow job runs it: ``run_puncture``'s record.
+
+    ``config`` and ``params`` are files or mappings (the protocol and materials; the bond
+    parameters), ``block`` a specimen file; ``hooks`` go to ``run_puncture`` (``on_record``).
+    """
+    cfg = read_yaml(config) if isinstance(config, (str, Path)) else config
+    point = read_yaml(params) if isinstance(params, (str, Path)) else params
+    materials, interactions = materials_from_config(cfg)
+    return run_puncture(Block.load(block), BondParams.from_mapping(point), puncture_spec_from_config(cfg),
+                        materials, interactions, **hooks)
 
 
 def force_evaluation(s, nbonds=None, pairs=None, dt=None):

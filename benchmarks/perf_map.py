@@ -29,7 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import bonded_block  # noqa: E402
+from paper_block import bonded_block, puncture  # noqa: E402
 
 from plugcal.dem import bond, contact, engine, neighbours, walls  # noqa: E402
 
@@ -56,21 +56,6 @@ def jit_symbols():
     return sorted(found)
 
 
-def puncture(config, block, params):
-    """One puncture test of ``block`` at ``params`` on the protocol of ``config``."""
-    from plugcal.io import read_yaml
-    from plugcal.specimen.block import Block
-    from plugcal.specimen.puncture import BondParams, run_puncture
-    from plugcal.specimen.setup import materials_from_config, puncture_spec_from_config
-
-    cfg = read_yaml(config)
-    materials, interactions = materials_from_config(cfg)
-    result = run_puncture(Block.load(block), BondParams.from_mapping(read_yaml(params)),
-                          puncture_spec_from_config(cfg), materials, interactions)["result"]
-    print(f"peak {result['max_force_n']:.6f} N, {result['steps']} steps, "
-          f"{result['wall_seconds']:.1f} s", file=sys.stderr)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default=str(ROOT / "config/config.yaml"))
@@ -79,7 +64,9 @@ def main(argv=None):
     ap.add_argument("--params", help="the puncture test's parameter file (with --block)")
     args = ap.parse_args(argv)
     if args.block:
-        puncture(args.config, args.block, args.params)
+        result = puncture(args.config, args.block, args.params)["result"]
+        print(f"peak {result['max_force_n']:.6f} N, {result['steps']} steps, "
+              f"{result['wall_seconds']:.1f} s", file=sys.stderr)
     else:
         sim = bonded_block(config=args.config)
         sim.set_wall_active("mould", False)

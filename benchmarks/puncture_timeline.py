@@ -14,10 +14,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from plugcal.io import read_yaml
-from plugcal.specimen.block import Block
-from plugcal.specimen.puncture import BondParams, run_puncture
-from plugcal.specimen.setup import materials_from_config, puncture_spec_from_config
+from paper_block import puncture
 
 
 def main(argv=None):
@@ -33,10 +30,7 @@ def main(argv=None):
         rows.append((time.perf_counter(), sim.time, sim.step, sim.rebuilds, sim._nb,
                      int(sim.contacts), sim.lost_particles))
 
-    cfg = read_yaml(args.config)
-    materials, interactions = materials_from_config(cfg)
-    out = run_puncture(Block.load(args.block), BondParams.from_mapping(read_yaml(args.params)),
-                       puncture_spec_from_config(cfg), materials, interactions, on_record=noting)
+    out = puncture(args.config, args.block, args.params, on_record=noting)
     r = out["result"]
     print(f"peak {r['max_force_n']:.4f} N at {r['displacement_at_max_m'] * 1e3:.2f} mm, trigger at "
           f"t = {r['trigger_time_s']:.3f} s, {r['steps']} steps, {r['wall_seconds']:.1f} s wall")

@@ -21,19 +21,15 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "src"))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from paper_block import puncture  # noqa: E402
 
 from plugcal.io import read_yaml  # noqa: E402
-from plugcal.specimen.block import Block  # noqa: E402
-from plugcal.specimen.puncture import BondParams, run_puncture  # noqa: E402
-from plugcal.specimen.setup import materials_from_config, puncture_spec_from_config  # noqa: E402
 
 
 def _one(cfg, block_path, point, label):
-    materials, interactions = materials_from_config(cfg)
-    res = run_puncture(Block.load(block_path), BondParams.from_mapping(point),
-                       puncture_spec_from_config(cfg), materials, interactions)["result"]
-    return label, res
+    return label, puncture(cfg, block_path, point)["result"]
 
 
 def main(argv=None):
@@ -69,8 +65,9 @@ def main(argv=None):
         for fut in futures:
             label, r = fut.result()
             print(f"{label}: dt {r['dt_s']:.4g} s, peak {r['max_force_n']:.4f} N at "
-                  f"{r['displacement_at_max_m'] * 1e3:.2f} mm, bonds broken {r['bonds_broken']} of "
-                  f"{r['bonds_formed']}, {r['wall_seconds']:.0f} s")
+                  f"{r['displacement_at_max_m'] * 1e3:.2f} mm, bonds broken {r['bonds_broken_at_max']} "
+                  f"at the peak, {r['bonds_broken']} of {r['bonds_formed']} by the end, "
+                  f"{r['lost_particles']} particles lost, {r['wall_seconds']:.0f} s")
 
 
 if __name__ == "__main__":

@@ -45,7 +45,7 @@ def _cluster(seed=4, n_side=3):
     return x, v
 
 
-def _simulation(auto_dt_bond_fraction=0.5):
+def _simulation(auto_dt_bond_fraction=0.5, auto_dt_rayleigh_fraction=0.2):
     """The cluster with stiff bonds to its contact-radius neighbours, ``dt: auto``."""
     x, v = _cluster()
     mat = Material("m", RHO, 1.25e6, 0.43)
@@ -54,7 +54,8 @@ def _simulation(auto_dt_bond_fraction=0.5):
         particles=Particles(x=x, r=R, v=v, contact_radius=1.4e-3, material="m"),
         bonds=BondModel(10 * SN, 10 * ST, 1e9, 1e9, RB), gravity=(0, 0, 0), dt="auto",
         duration=0.0, domain=((-1, -1, -1), (1, 1, 1)), output=Output(interval=0),
-        options=Options(auto_dt_bond_fraction=auto_dt_bond_fraction)))
+        options=Options(auto_dt_bond_fraction=auto_dt_bond_fraction,
+                        auto_dt_rayleigh_fraction=auto_dt_rayleigh_fraction)))
 
 
 def _run(dt_factor):
@@ -79,8 +80,8 @@ def test_verlet_is_stable_just_below_the_limit_and_not_above():
     assert above > 1e6                  # the highest mode grows each step
 
 
-def _auto_dt(fraction):
-    sim = _simulation(fraction)
+def _auto_dt(fraction, rayleigh_fraction=0.2):
+    sim = _simulation(fraction, rayleigh_fraction)
     return sim.dt, sim.dt_stable, sim.rayleigh_time
 
 
@@ -92,9 +93,13 @@ def test_auto_time_step_takes_the_configured_fraction_of_the_bond_limit():
     assert dt == pytest.approx(0.63 * limit, rel=1e-12)
     dt, _, _ = _auto_dt(0.99)                       # capped by 0.2 x Rayleigh time
     assert dt == pytest.approx(min(0.99 * limit, 0.2 * t_r), rel=1e-12)
+    assert 0.99 * limit > 0.05 * t_r                # so that the cap below binds
+    dt, _, _ = _auto_dt(0.99, 0.05)                 # the Rayleigh fraction is the config's
+    assert dt == pytest.approx(0.05 * t_r, rel=1e-12)
 
 
 @pytest.mark.parametrize("fraction", [0.0, 1.0, -0.5, 2.0])
-def test_auto_time_step_fraction_outside_zero_one_is_refused(fraction):
-    with pytest.raises(PlugcalError, match="auto_dt_bond_fraction must be in"):
-        Options(auto_dt_bond_fraction=fraction)
+@pytest.mark.parametrize("key", ["auto_dt_bond_fraction", "auto_dt_rayleigh_fraction"])
+def test_auto_time_step_fraction_outside_zero_one_is_refused(key, fraction):
+    with pytest.raises(PlugcalError, match=f"{key} must be in"):
+        Options(**{key: fraction})

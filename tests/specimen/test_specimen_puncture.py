@@ -118,8 +118,20 @@ def test_cli_puncture_and_error_paths(small_block, tmp_path):
     assert not out2.exists()
 
 
+def test_protocol_defaults_are_the_engine_defaults():
+    # the puncture protocol mirrors the engine's numerical options; a default changed in
+    # one place only would make `plugcal puncture` and a scene file disagree
+    from plugcal.dem import Options
+
+    spec, options = PunctureSpec(), Options()
+    assert spec.dt_bond_fraction == options.auto_dt_bond_fraction
+    assert spec.dt_rayleigh_fraction == options.auto_dt_rayleigh_fraction
+    assert spec.clamp_normal_force == options.clamp_normal_force
+
+
 @pytest.mark.parametrize("fraction", [0.0, 1.0])
-def test_time_step_fraction_outside_zero_one_is_refused(fraction):
-    spec = dataclasses.replace(SPEC, dt="auto", dt_bond_fraction=fraction)
-    with pytest.raises(PlugcalError, match="puncture.dt_bond_fraction must be in"):
+@pytest.mark.parametrize("key", ["dt_bond_fraction", "dt_rayleigh_fraction"])
+def test_time_step_fraction_outside_zero_one_is_refused(key, fraction):
+    spec = dataclasses.replace(SPEC, dt="auto", **{key: fraction})
+    with pytest.raises(PlugcalError, match=f"puncture.{key} must be in"):
         spec.validate()

@@ -135,6 +135,7 @@ def test_time_step_row_reports_the_steps_the_jobs_used(tmp_path):
                                               "wall_seconds": 1.0, "particle_steps_per_second": 50.0})
         dirs.append(str(d))
     used = _benchmarks(dirs)["dt_s"].tolist()
-    row = _time_step_row("auto", used)
+    row = _time_step_row("auto", used, 0.15, 0.35)
     assert "6.57e-06–2e-05 s over 3 DEM runs" in row["value"] and "auto" in row["value"]
-    assert _time_step_row(1e-5, used[:1])["value"] == "1e-05 s"
+    assert "min(0.15 x Rayleigh time, 0.35 x the bond network" in row["why"]
+    assert _time_step_row(1e-5, used[:1], 0.15, 0.35)["value"] == "1e-05 s"

@@ -54,7 +54,7 @@ properties:
       do_return: {type: boolean, default: false}
       return_distance: {type: number, exclusiveMinimum: 0, default: 0.005}
       dt:
-        description: "time step [s], or auto = min(0.2 Rayleigh time, dt_bond_fraction (0.5 when absent) x bond-network limit) per design point"
+        description: "time step [s], or auto = min(dt_rayleigh_fraction x Rayleigh time, dt_bond_fraction x bond-network limit) per design point"
         oneOf: [{type: number, exclusiveMinimum: 0}, {const: auto}]
         default: 1.0e-5
       output_interval: {type: number, exclusiveMinimum: 0, default: 1.0e-3}
@@ -64,8 +64,8 @@ properties:
       bond_damping_ratio: {type: number, minimum: 0, default: 0.0}
       clamp_normal_force: {type: boolean, default: false}
       max_overlap_fraction: {type: number, exclusiveMinimum: 0, default: 1.5}
-      # optional, no default here: absent, the DEM jobs' parameters stay as they were (0.5)
-      dt_bond_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      dt_bond_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.35}
+      dt_rayleigh_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.15}
       cone:
         type: object
         additionalProperties: false

@@ -321,9 +321,13 @@ class Options:
         Threads of the bond update pass (numba ``prange``); contacts, walls and the
         integration stay serial. One by default: the workflow runs one job per core.
         Results agree between thread counts to round-off, not bit for bit.
-    auto_dt_bond_fraction : float
-        ``dt: auto`` takes this fraction of the bond network's stability limit 2/ω_max
-        (or 0.2 × the Rayleigh time, if smaller); in (0, 1).
+    auto_dt_bond_fraction, auto_dt_rayleigh_fraction : float
+        ``dt: auto`` = min(``auto_dt_rayleigh_fraction`` × the Rayleigh time,
+        ``auto_dt_bond_fraction`` × the bond network's stability limit 2/ω_max); each in
+        (0, 1). 0.15 and 0.35 because stability is not accuracy: a bonded block's failure
+        under the cone converges in the time step well inside the stability limit, and the
+        peak force of the paper-scale design points was up to 56 % low at the former 0.2
+        and 0.5 (docs/puncture.md "Time step across the design").
     """
 
     clamp_normal_force: bool = False
@@ -331,7 +335,8 @@ class Options:
     skin: float | None = None
     lost_particles: str = "error"
     threads: int = 1
-    auto_dt_bond_fraction: float = 0.5
+    auto_dt_bond_fraction: float = 0.35
+    auto_dt_rayleigh_fraction: float = 0.15
 
     def __post_init__(self):
         if self.lost_particles not in ("error", "remove"):
@@ -340,9 +345,9 @@ class Options:
             raise PlugcalError("options.max_overlap_fraction must be > 0")
         if isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1:
             raise PlugcalError(f"options.threads must be an integer >= 1, got {self.threads!r}")
-        if not 0.0 < self.auto_dt_bond_fraction < 1.0:
-            raise PlugcalError("options.auto_dt_bond_fraction must be in (0, 1), got "
-                               f"{self.auto_dt_bond_fraction!r}")
+        for key in ("auto_dt_bond_fraction", "auto_dt_rayleigh_fraction"):
+            if not 0.0 < getattr(self, key) < 1.0:
+                raise PlugcalError(f"options.{key} must be in (0, 1), got {getattr(self, key)!r}")
 
 
 @dataclass

@@ -26,6 +26,7 @@ from ..errors import PlugcalError
 _NUM = {"type": "number"}
 _POS = {"type": "number", "exclusiveMinimum": 0}
 _NONNEG = {"type": "number", "minimum": 0}
+_FRACTION = {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1}
 _VEC3 = {"type": "array", "items": _NUM, "minItems": 3, "maxItems": 3}
 
 _WALL_COMMON = {
@@ -113,8 +114,8 @@ SCHEMA = {
                                    "skin": {"anyOf": [_POS, {"type": "null"}]},
                                    "lost_particles": {"enum": ["error", "remove"]},
                                    "threads": {"type": "integer", "minimum": 1},
-                                   "auto_dt_bond_fraction": {"type": "number", "exclusiveMinimum": 0,
-                                                             "exclusiveMaximum": 1}}},
+                                   "auto_dt_bond_fraction": _FRACTION,
+                                   "auto_dt_rayleigh_fraction": _FRACTION}},
         "output": {"type": "object", "additionalProperties": False,
                    "properties": {"interval": _POS,
                                   "track": {"type": "array",

@@ -26,11 +26,6 @@ from .properties import (bond_network_frequency, bond_time_limit, damping_factor
                          effective_shear, effective_youngs, rayleigh_time)
 from .walls import CONE, GEOM_WIDTH, PLANE
 
-#: ``dt: auto`` = min(AUTO_RAYLEIGH_FRACTION × Rayleigh time,
-#: ``options.auto_dt_bond_fraction`` × bond limit)
-AUTO_RAYLEIGH_FRACTION = 0.2
-
-
 class SimulationError(PlugcalError):
     """The run became unphysical (NaN, particle lost, overlap too large)."""
 
@@ -262,7 +257,7 @@ class Simulation:
             bi, bj = half_pairs(self._pos, self._crad, 0.0, self._lo, self._hi)
             bond_limit = self._bond_limit(bi, bj)
             self.dt_stable = min(t_r, bond_limit)
-        self.dt_auto = min(AUTO_RAYLEIGH_FRACTION * t_r,
+        self.dt_auto = min(sc.options.auto_dt_rayleigh_fraction * t_r,
                            sc.options.auto_dt_bond_fraction * bond_limit)
         if sc.dt == "auto":
             self.dt = self.dt_auto

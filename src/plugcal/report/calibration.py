@@ -92,15 +92,14 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _time_step_row(dt, used, bond_fraction=0.5) -> dict:
+def _time_step_row(dt, used, rayleigh_fraction, bond_fraction) -> dict:
     """The assumptions-table row of the time step, with the values the DEM jobs used [s]."""
     span = f"{min(used):.3g}–{max(used):.3g} s over {len(used)} DEM runs" if used else "no runs"
     if dt == "auto":
         return {"item": "time step", "value": f"auto per design point: {span}",
-                "why": f"min(0.2 x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max). "
-                       "Converged at the paper's optimum (within 0.4 % of dt = 5e-6 s); at the Box-Behnken centre (Rayleigh-limited) 1e-5 s agrees to 0.3 %, 5e-6 s gives +4 % (open); "
-                       "at the stiffest screening corners 0.5 x the limit is not converged (screening run 10: 37 % low against 0.35 and 0.25 x), "
-                       "which moves the ascent's third factor (docs/puncture.md, docs/comparison.md)"}
+                "why": f"min({rayleigh_fraction:g} x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max): "
+                       "stable is not converged. At 0.2 and 0.5 (stable) the peak force was up to 56 % low at screening corners; "
+                       "at 0.15 and 0.35 it agreed within 3 % with smaller steps at every design point checked (docs/puncture.md)"}
     return {"item": "time step", "value": f"{float(dt):g} s", "why": f"fixed in the config ({span})"}
 
 
@@ -157,7 +156,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
         {"item": "force protocol", "value": f"cone reaction averaged per {p['output_interval']*1e3:g} ms, smoothed over {p['smoothing_stroke']*1e3:g} mm of stroke; max over the forward stroke",
          "why": "DEM force noise would otherwise inflate the maximum; raw and 10 Hz-sampled maxima are reported too"},
         _time_step_row(p["dt"], timings["dt_s"].tolist() if len(timings) else [],
-                       p.get("dt_bond_fraction", 0.5)),
+                       p["dt_rayleigh_fraction"], p["dt_bond_fraction"]),
         {"item": "bond model switches", "value": f"normal stress {p['normal_stress']}, bond damping {p['bond_damping_ratio']:g}, normal-force clamp {p['clamp_normal_force']}",
          "why": "EDEM-parity defaults (see docs/validation.md)"},
         {"item": "'dynamic friction' of Table 1", "value": "EDEM rolling friction (standard, constant torque)", "why": "EDEM pairs have e, μs, μr only"},

@@ -129,7 +129,8 @@ class PunctureSpec:
     do_return: bool = False
     return_distance: float = 0.005
     dt: float | str = 1.0e-5
-    dt_bond_fraction: float = 0.5
+    dt_bond_fraction: float = 0.35
+    dt_rayleigh_fraction: float = 0.15
     output_interval: float = 1.0e-3
     sample_interval: float = 0.1
     smoothing_stroke: float = 0.5e-3
@@ -148,8 +149,9 @@ class PunctureSpec:
                 raise PlugcalError(f"puncture.{key} must be > 0, got {getattr(self, key)}")
         if not 0.0 < self.depth_fraction < 1.0:
             raise PlugcalError("puncture.depth_fraction must be in (0, 1)")
-        if not 0.0 < self.dt_bond_fraction < 1.0:
-            raise PlugcalError(f"puncture.dt_bond_fraction must be in (0, 1), got {self.dt_bond_fraction!r}")
+        for key in ("dt_bond_fraction", "dt_rayleigh_fraction"):
+            if not 0.0 < getattr(self, key) < 1.0:
+                raise PlugcalError(f"puncture.{key} must be in (0, 1), got {getattr(self, key)!r}")
         if self.start_gap < 0:
             raise PlugcalError("puncture.start_gap must be >= 0")
         c = self.cone
@@ -217,6 +219,7 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
     scene.options.clamp_normal_force = spec.clamp_normal_force
     scene.options.max_overlap_fraction = spec.max_overlap_fraction
     scene.options.auto_dt_bond_fraction = spec.dt_bond_fraction
+    scene.options.auto_dt_rayleigh_fraction = spec.dt_rayleigh_fraction
     scene.options.lost_particles = "remove"
     scene.output.interval = spec.output_interval
     zmax = height + spec.start_gap + cone.height + cone.shank_height + spec.return_distance + 0.01
