@@ -1,13 +1,18 @@
-"""Peak force of one design point against the time step: is ``dt: auto`` converged there?
+"""Peak force of design points against the time step: is ``dt: auto`` converged there?
 
-    .venv/bin/python benchmarks/time_step_convergence.py --results results --stage screening --run 10 \\
-        --fractions 0.63,0.5,0.35,0.25 [--dts 1e-5,5e-6] [--config config/config.yaml]
+    .venv/bin/python benchmarks/time_step_convergence.py --results results --stage screening --runs 5,13 \\
+        --rules 0.2/0.5,0.2/0.35,0.2/0.25,0.15/0.35 [--dts 1.5e-5,1e-5] [--config config/config.yaml] \\
+        [--csv out.csv]
 
-Runs the design point ``--run`` of ``--stage`` (its row in ``results/<stage>/design.csv``,
-on the specimen that stage used for it) with ``dt: auto`` at each fraction of the bond
-network's stability limit (``puncture.dt_bond_fraction``) and at each fixed step, on the
-config's protocol otherwise, two runs at a time (one per core). Prints the time step,
-peak force, displacement at the peak, bonds broken and wall time of each.
+Runs each design point of ``--runs`` of ``--stage`` (its row in
+``results/<stage>/design.csv``, on the specimen that stage used for it) with ``dt: auto``
+under each rule ``R/B`` (``puncture.dt_rayleigh_fraction`` / ``dt_bond_fraction``: dt =
+min(R × Rayleigh time, B × the bond network's stability limit); a bare ``B`` keeps the
+config's R) and at each fixed step, on the config's protocol otherwise, two runs at a
+time (one per core). Prints, and with ``--csv`` writes, the time step, peak force,
+displacement at the peak, bonds broken at the peak and by the end, particles lost and
+wall time of each. The runs are the workflow's DEM jobs (``run_puncture``, same inputs),
+so a rule that a workflow run used reproduces its response to the last digit.
 """
 
 from __future__ import annotations
@@ -26,48 +31,72 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from paper_block import puncture  # noqa: E402
 
 from plugcal.io import read_yaml  # noqa: E402
+from plugcal.specimen.puncture import PunctureSpec  # noqa: E402
 
 
-def _one(cfg, block_path, point, label):
-    return label, puncture(cfg, block_path, point)["result"]
+def _one(cfg, block_path, point):
+    r = puncture(cfg, block_path, point)["result"]
+    return {"dt_s": r["dt_s"], "max_force_n": r["max_force_n"],
+            "displacement_at_max_mm": r["displacement_at_max_m"] * 1e3,
+            "bonds_broken_at_max": r["bonds_broken_at_max"], "bonds_broken": r["bonds_broken"],
+            "bonds_formed": r["bonds_formed"], "lost_particles": r["lost_particles"],
+            "wall_s": r["wall_seconds"]}
+
+
+def variants(cfg, rules, dts):
+    """(label, config) for each rule ``R/B`` or ``B`` and each fixed step [s]."""
+    out = []
+    for rule in filter(None, rules.split(",")):
+        c = copy.deepcopy(cfg)
+        rayleigh, _, bond = rule.rpartition("/")
+        c["puncture"].update(dt="auto", dt_bond_fraction=float(bond))
+        if rayleigh:
+            c["puncture"]["dt_rayleigh_fraction"] = float(rayleigh)
+        r = c["puncture"].get("dt_rayleigh_fraction", PunctureSpec.dt_rayleigh_fraction)
+        out.append((f"auto {r:g}/{float(bond):g}", c))
+    for d in filter(None, dts.split(",")):
+        c = copy.deepcopy(cfg)
+        c["puncture"]["dt"] = float(d)
+        out.append((f"fixed {float(d):g} s", c))
+    return out
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results")
     ap.add_argument("--stage", required=True, choices=["screening", "ascent", "bbd", "verify"])
-    ap.add_argument("--run", type=int, required=True)
-    ap.add_argument("--fractions", default="0.5", help="comma-separated dt_bond_fraction values")
+    ap.add_argument("--runs", required=True, help="comma-separated run numbers of the stage")
+    ap.add_argument("--rules", default="", help="comma-separated R/B (or B) dt: auto rules")
     ap.add_argument("--dts", default="", help="comma-separated fixed time steps [s]")
     ap.add_argument("--config", default=str(ROOT / "config/config.yaml"))
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--csv", help="also write the table here")
     args = ap.parse_args(argv)
     cfg = read_yaml(args.config)
     results = Path(args.results)
-    design = pd.read_csv(results / args.stage / "design.csv").set_index("run").loc[args.run]
+    design = pd.read_csv(results / args.stage / "design.csv").set_index("run")
     keys = {f["name"]: f["key"] for f in cfg["factors"]}
-    point = {key: float(design[name]) for name, key in keys.items()}
-    seed = int(design["block_seed"]) if "block_seed" in design.index else int(cfg["seed"])
-    block = results / "blocks" / f"seed{seed}.npz"
-    variants = []
-    for f in filter(None, args.fractions.split(",")):
-        c = copy.deepcopy(cfg)
-        c["puncture"].update(dt="auto", dt_bond_fraction=float(f))
-        variants.append((c, f"auto, fraction {float(f):g}"))
-    for d in filter(None, args.dts.split(",")):
-        c = copy.deepcopy(cfg)
-        c["puncture"]["dt"] = float(d)
-        variants.append((c, f"fixed {float(d):g} s"))
-    print(f"{args.stage} run {args.run} on specimen {seed}: " +
-          ", ".join(f"{k} {v:g}" for k, v in point.items()))
+    jobs = []
+    for run in (int(r) for r in args.runs.split(",")):
+        row = design.loc[run]
+        point = {key: float(row[name]) for name, key in keys.items()}
+        seed = int(row["block_seed"]) if "block_seed" in row.index else int(cfg["seed"])
+        print(f"{args.stage} run {run} on specimen {seed}: " +
+              ", ".join(f"{k} {v:g}" for k, v in point.items()))
+        jobs += [(run, label, c, results / "blocks" / f"seed{seed}.npz", point)
+                 for label, c in variants(cfg, args.rules, args.dts)]
+    rows = []
     with ProcessPoolExecutor(args.jobs) as pool:
-        futures = [pool.submit(_one, c, block, point, label) for c, label in variants]
-        for fut in futures:
-            label, r = fut.result()
-            print(f"{label}: dt {r['dt_s']:.4g} s, peak {r['max_force_n']:.4f} N at "
-                  f"{r['displacement_at_max_m'] * 1e3:.2f} mm, bonds broken {r['bonds_broken_at_max']} "
-                  f"at the peak, {r['bonds_broken']} of {r['bonds_formed']} by the end, "
-                  f"{r['lost_particles']} particles lost, {r['wall_seconds']:.0f} s")
+        futures = [pool.submit(_one, c, block, point) for _, _, c, block, point in jobs]
+        for (run, label, *_), fut in zip(jobs, futures):
+            r = {"stage": args.stage, "run": run, "time_step": label, **fut.result()}
+            rows.append(r)
+            print(f"run {run}, {label}: dt {r['dt_s']:.4g} s, peak {r['max_force_n']:.4f} N at "
+                  f"{r['displacement_at_max_mm']:.2f} mm, bonds broken {r['bonds_broken_at_max']} at the "
+                  f"peak, {r['bonds_broken']} of {r['bonds_formed']} by the end, "
+                  f"{r['lost_particles']} particles lost, {r['wall_s']:.0f} s", flush=True)
+    if args.csv:
+        pd.DataFrame(rows).to_csv(args.csv, index=False)
 
 
 if __name__ == "__main__":
