@@ -326,7 +326,7 @@ class Options:
         ``auto_dt_bond_fraction`` × the bond network's stability limit 2/ω_max); each in
         (0, 1). 0.15 and 0.35 because stability is not accuracy: a bonded block's failure
         under the cone converges in the time step well inside the stability limit, and the
-        peak force of the paper-scale design points was up to 56 % low at the former 0.2
+        peak force of the paper-scale design points was up to 52 % low at the former 0.2
         and 0.5 (docs/puncture.md "Time step across the design").
     """
 
