@@ -99,7 +99,7 @@ def _time_step_row(dt, used, rayleigh_fraction, bond_fraction) -> dict:
         return {"item": "time step", "value": f"auto per design point: {span}",
                 "why": f"min({rayleigh_fraction:g} x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max): "
                        "stable is not converged. At 0.2 and 0.5 (stable) the peak force was up to 52 % low at screening corners; "
-                       "at 0.15 and 0.35 it agreed within 3 % with smaller steps at every design point checked (docs/puncture.md)"}
+                       "0.15 and 0.35 are where it stopped changing (within 2.3 %, a chaotic failure's resolution) at the 16 screening points (docs/puncture.md)"}
     return {"item": "time step", "value": f"{float(dt):g} s", "why": f"fixed in the config ({span})"}
 
 
