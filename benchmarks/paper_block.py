@@ -1,10 +1,13 @@
 """The engine benchmarks' common test object: the config's block, bonded at a contact radius.
 
 Imported by the scripts next to it (``from paper_block import bonded_block``), with
-:func:`force_evaluation` and :func:`bond_evaluation`, one call of the engine's force pass
-or bond kernel on a simulation's own arrays, :func:`engine_module_at`, an engine module as
-an older commit had it (for side-by-side timings against the code a change replaced), and
-:func:`median_us`, their timer, and :func:`puncture`, one whole puncture test.
+
+* :func:`puncture`: one whole puncture test, as a workflow job runs it;
+* :func:`force_evaluation`, :func:`bond_evaluation`: one call of the engine's force pass
+  or bond kernel on a simulation's own arrays;
+* :func:`engine_module_at`: an engine module as an older commit had it (for side-by-side
+  timings against the code a change replaced);
+* :func:`median_us`: their timer.
 """
 
 from __future__ import annotations
