@@ -25,7 +25,6 @@ sys.path.insert(0, str(ROOT / "src"))
 
 from plugcal.dem import BondModel, Simulation  # noqa: E402
 from plugcal.dem.bond import bond_forces  # noqa: E402
-from plugcal.dem.engine import compute_forces  # noqa: E402
 from plugcal.io import read_yaml  # noqa: E402
 from plugcal.specimen.block import Block, block_scene, generate_block  # noqa: E402
 from plugcal.specimen.puncture import BondParams, run_puncture  # noqa: E402
@@ -66,13 +65,7 @@ def force_evaluation(s, nbonds=None, pairs=None, dt=None):
     """One ``engine.compute_forces`` call on the arrays of the simulation ``s``: its
     ``nbonds`` first bonds (all by default), its pair list or ``pairs`` = (pi, pj, psh),
     its time step or ``dt`` [s]. Returns what the kernel returns."""
-    pi, pj, psh = (s._pi, s._pj, s._psh) if pairs is None else pairs
-    return compute_forces(
-        s._pos, s._vel, s._omg, s._frc, s._trq, s._rollm, s._rad, s._invm, s._mat, s._gravity, s._mtab,
-        pi, pj, psh, s._nb if nbonds is None else nbonds, s._bi, s._bj, s._bstate, s._bintact, s._bwork,
-        s._bparams, s._invI, s._wkind, s._wgeom, s._wmat, s._wvel, s._wdisp, s._wactive, s._wowner, s._wref,
-        s._cp, s._ck, s._csh, s._wforce, s._wtorque, s.dt if dt is None else dt,
-        s.scene.options.clamp_normal_force, s.scene.options.max_overlap_fraction, s._info)
+    return s._force_pass(s._nb if nbonds is None else nbonds, pairs, dt)
 
 
 def bond_evaluation(s, dt=None):

@@ -10,8 +10,9 @@ under each rule ``R/B`` (``puncture.dt_rayleigh_fraction`` / ``dt_bond_fraction`
 min(R × Rayleigh time, B × the bond network's stability limit); a bare ``B`` keeps the
 config's R) and at each fixed step, on the config's protocol otherwise, two runs at a
 time (one per core). Prints, and with ``--csv`` writes, the time step, peak force,
-displacement at the peak, bonds broken at the peak and by the end, particles lost and
-wall time of each. The runs are the workflow's DEM jobs (``run_puncture``, same inputs),
+displacement at the peak, bonds broken at the peak and by the end, particles lost, the
+largest contact stability number ω·dt (and the steps a run was restarted from when the
+engine's stability monitor stopped it) and wall time of each. The runs are the workflow's DEM jobs (``run_puncture``, same inputs),
 so a rule that a workflow run used reproduces its response to the last digit.
 """
 
@@ -40,6 +41,8 @@ def _one(cfg, block_path, point):
             "displacement_at_max_mm": r["displacement_at_max_m"] * 1e3,
             "bonds_broken_at_max": r["bonds_broken_at_max"], "bonds_broken": r["bonds_broken"],
             "bonds_formed": r["bonds_formed"], "lost_particles": r["lost_particles"],
+            "max_contact_stability": r["max_contact_stability"],
+            "restarted_from_dt_s": " ".join(f"{x['dt_s']:.4g}" for x in r["dt_restarts"]),
             "wall_s": r["wall_seconds"]}
 
 
@@ -94,7 +97,9 @@ def main(argv=None):
             print(f"run {run}, {label}: dt {r['dt_s']:.4g} s, peak {r['max_force_n']:.4f} N at "
                   f"{r['displacement_at_max_mm']:.2f} mm, bonds broken {r['bonds_broken_at_max']} at the "
                   f"peak, {r['bonds_broken']} of {r['bonds_formed']} by the end, "
-                  f"{r['lost_particles']} particles lost, {r['wall_s']:.0f} s", flush=True)
+                  f"{r['lost_particles']} particles lost, contact stability {r['max_contact_stability']:.3f}"
+                  + (f" (restarted from dt {r['restarted_from_dt_s']} s)" if r["restarted_from_dt_s"] else "")
+                  + f", {r['wall_s']:.0f} s", flush=True)
     if args.csv:
         pd.DataFrame(rows).to_csv(args.csv, index=False)
 

@@ -31,8 +31,9 @@ puncture:                      # texture analyser settings (paper) + numerical p
   start_gap: 1.0e-3
   do_return: false
   dt: auto                     # per design point: min(dt_rayleigh_fraction x Rayleigh time,
-  dt_rayleigh_fraction: 0.15   #   dt_bond_fraction x bond-network stability limit); 0.2 and 0.5
-  dt_bond_fraction: 0.35       #   were stable but up to 52 % low at some corners (docs/puncture.md)
+  dt_rayleigh_fraction: 0.15   #   dt_bond_fraction x bond-network stability limit), rerun at
+  dt_bond_fraction: 0.5        #   0.8 x dt if a contact under load passes max_contact_stability
+  max_contact_stability: 1.0   #   (omega*dt; 0.2 x Rayleigh went unstable there: docs/puncture.md)
   output_interval: 1.0e-3
   sample_interval: 0.1
   smoothing_stroke: 5.0e-4

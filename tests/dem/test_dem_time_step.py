@@ -1,15 +1,18 @@
-"""The bond network's stability limit: the Lanczos estimate on the bond kernel against
-analytic two-particle modes, the Gershgorin bound against it, and velocity-Verlet
-actually turning unstable just above 2/omega_max and not just below."""
+"""The time step's limits: the bond network's (the Lanczos estimate on the bond kernel
+against analytic two-particle modes, the Gershgorin bound against it, and velocity-Verlet
+actually turning unstable just above 2/omega_max and not just below), and the contact
+stability monitor (against the Hertz stiffness of a statically loaded contact)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from plugcal.dem import BondModel, Interaction, Material, Options, Output, Particles, Scene, Simulation
+from plugcal.dem import (BondModel, Interaction, Material, Options, Output, Particles, Plane, Scene,
+                         Simulation)
 from plugcal.dem.bond import bond_parameters
 from plugcal.dem.properties import bond_network_frequency, bond_time_limit
+from plugcal.dem.simulation import UnstableStepError
 from plugcal.errors import PlugcalError
 
 R, RHO = 1.0e-3, 395.0
@@ -103,3 +106,56 @@ def test_auto_time_step_takes_the_configured_fraction_of_the_bond_limit():
 def test_auto_time_step_fraction_outside_zero_one_is_refused(key, fraction):
     with pytest.raises(PlugcalError, match=f"{key} must be in"):
         Options(**{key: fraction})
+
+
+# --- the contact stability monitor: a sphere pressed onto a plane by a large gravity
+
+G_PRESS = 2000.0 * 9.81             # [m/s^2]: a static load of 0.032 N on a 1 mm sphere
+
+
+def _pressed_sphere(dt, limit):
+    mat = Material("m", RHO, 1.25e6, 0.43)
+    return Simulation(Scene(
+        materials=[mat], interactions=[Interaction("m", "m", 0.2, 0.65, 0.0)],
+        particles=Particles(x=np.array([[0.0, 0.0, R]]), r=R, material="m"),
+        walls=[Plane(material="m", name="floor")], gravity=(0, 0, -G_PRESS), dt=dt,
+        duration=0.05, domain=((-0.01, -0.01, -0.01), (0.01, 0.01, 0.01)),
+        output=Output(interval=0.01), options=Options(max_contact_stability=limit)))
+
+
+def _analytic_stability(dt):
+    """ω·dt of the sphere at rest on the plane: Hertz stiffnesses at the static overlap."""
+    nu, e = 0.43, 1.25e6
+    e_star = e / (2 * (1 - nu**2))                      # two equal materials
+    g_star = e / (2 * (1 + nu)) / (2 * (2 - nu))
+    delta = (M * G_PRESS / (4 / 3 * e_star * math.sqrt(R))) ** (2 / 3)
+    kn, kt = 2 * e_star * math.sqrt(R * delta), 8 * g_star * math.sqrt(R * delta)
+    return dt * math.sqrt(max(kn / M, kt * (1 / M + R**2 / I)))
+
+
+def test_contact_stability_number_is_the_two_body_frequency_at_the_static_overlap():
+    dt = 1e-5
+    sim = _pressed_sphere(dt, limit=1.0)
+    sim.run()
+    expected = _analytic_stability(dt)
+    assert 0.1 < expected < 1.0
+    # the last interval: the sphere has come to rest (damped), the overlap is static
+    assert sim.records[-1].contact_stability == pytest.approx(expected, rel=2e-3)
+    assert sim.summary()["max_contact_stability"] >= sim.records[-1].contact_stability
+
+
+def test_contact_above_the_stability_limit_stops_the_run_with_one_line():
+    dt = 1e-5
+    limit = 0.8 * _analytic_stability(dt)
+    with pytest.raises(UnstableStepError) as err:
+        _pressed_sphere(dt, limit).run()
+    message = str(err.value)
+    assert "unstable time step" in message and "wall 'floor'" in message
+    assert "max_contact_stability" in message and "\n" not in message
+    assert err.value.dt == dt and err.value.stability > limit
+    _pressed_sphere(dt, 0.0).run()                      # 0 switches the check off
+
+
+def test_contact_stability_limit_must_not_be_negative():
+    with pytest.raises(PlugcalError, match="max_contact_stability must be >= 0"):
+        Options(max_contact_stability=-1.0)

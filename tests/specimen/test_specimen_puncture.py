@@ -127,6 +127,7 @@ def test_protocol_defaults_are_the_engine_defaults():
     assert spec.dt_bond_fraction == options.auto_dt_bond_fraction
     assert spec.dt_rayleigh_fraction == options.auto_dt_rayleigh_fraction
     assert spec.clamp_normal_force == options.clamp_normal_force
+    assert spec.max_contact_stability == options.max_contact_stability
 
 
 @pytest.mark.parametrize("fraction", [0.0, 1.0])
@@ -135,3 +136,24 @@ def test_time_step_fraction_outside_zero_one_is_refused(key, fraction):
     spec = dataclasses.replace(SPEC, dt="auto", **{key: fraction})
     with pytest.raises(PlugcalError, match=f"puncture.{key} must be in"):
         spec.validate()
+
+
+def test_auto_step_reruns_smaller_when_the_stability_monitor_stops_it(small_block, materials):
+    from plugcal.dem.simulation import UnstableStepError
+    from plugcal.specimen.puncture import RESTART_DT_FACTOR
+
+    auto = dataclasses.replace(SPEC, dt="auto")
+    first = run_puncture(small_block, BASE, auto, *materials)["result"]
+    assert first["dt_restarts"] == [] and 0 < first["max_contact_stability"] < 1.0
+    # a limit the auto step reaches, but 0.8 of that step does not: exactly one rerun
+    limit = 0.9 * first["max_contact_stability"]
+    guarded = run_puncture(small_block, BASE, dataclasses.replace(auto, max_contact_stability=limit),
+                           *materials)["result"]
+    (restart,) = guarded["dt_restarts"]
+    assert restart["dt_s"] == first["dt_s"] and restart["contact_stability"] > limit
+    assert guarded["dt_s"] == pytest.approx(RESTART_DT_FACTOR * first["dt_s"], rel=1e-12)
+    assert guarded["max_contact_stability"] <= limit
+    # a fixed step is never changed behind the user's back
+    fixed = dataclasses.replace(SPEC, dt=first["dt_s"], max_contact_stability=limit)
+    with pytest.raises(UnstableStepError, match="unstable time step"):
+        run_puncture(small_block, BASE, fixed, *materials)

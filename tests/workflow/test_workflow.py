@@ -123,19 +123,31 @@ def test_one_factor_range_reruns_only_the_affected_screening_jobs(finished, tmp_
 
 
 def test_time_step_row_reports_the_steps_the_jobs_used(tmp_path):
-    # dt: auto is decided per design point; the report must show what was used, not "auto"
+    # dt: auto is decided per design point; the report must show what was used, not
+    # "auto", how many runs the stability monitor sent back, and quote the defaults'
+    # evidence only for the defaults
+    import dataclasses
+
     from plugcal.io import atomic_write_json
     from plugcal.report.calibration import _benchmarks, _time_step_row
+    from plugcal.specimen.puncture import PunctureSpec
 
     dirs = []
     for k, dt in enumerate([6.57e-6, 1.27e-5, 2.0e-5]):
         d = tmp_path / "stage" / "runs" / f"r{k}"
         d.mkdir(parents=True)
-        atomic_write_json(d / "result.json", {"dt_s": dt, "particles": 10, "steps": 5,
+        restarts = [{"dt_s": 2.5e-5, "t_s": 0.3, "contact_stability": 1.01}] if k == 2 else []
+        atomic_write_json(d / "result.json", {"dt_s": dt, "particles": 10, "steps": 5, "dt_restarts": restarts,
                                               "wall_seconds": 1.0, "particle_steps_per_second": 50.0})
         dirs.append(str(d))
-    used = _benchmarks(dirs)["dt_s"].tolist()
-    row = _time_step_row("auto", used, 0.15, 0.35)
+    table = _benchmarks(dirs)
+    used, restarts = table["dt_s"].tolist(), int(table["restarts"].sum())
+    auto = PunctureSpec(dt="auto")
+    row = _time_step_row(auto, used, restarts)
     assert "6.57e-06–2e-05 s over 3 DEM runs" in row["value"] and "auto" in row["value"]
-    assert "min(0.15 x Rayleigh time, 0.35 x the bond network" in row["why"]
-    assert _time_step_row(1e-5, used[:1], 0.15, 0.35)["value"] == "1e-05 s"
+    assert (f"min({auto.dt_rayleigh_fraction:g} x Rayleigh time, {auto.dt_bond_fraction:g} x the bond network"
+            in row["why"])
+    assert "(1 of 3 were)" in row["why"] and "The defaults" in row["why"]
+    other = _time_step_row(dataclasses.replace(auto, dt_bond_fraction=0.3), used, restarts)
+    assert "0.3 x the bond network" in other["why"] and "not plugcal's defaults" in other["why"]
+    assert _time_step_row(PunctureSpec(dt=1e-5), used[:1], 0)["value"] == "1e-05 s"

@@ -64,8 +64,10 @@ properties:
       bond_damping_ratio: {type: number, minimum: 0, default: 0.0}
       clamp_normal_force: {type: boolean, default: false}
       max_overlap_fraction: {type: number, exclusiveMinimum: 0, default: 1.5}
-      dt_bond_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.35}
-      dt_rayleigh_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.15}
+      # no defaults here: the defaults of these three are plugcal's (PunctureSpec)
+      dt_bond_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      dt_rayleigh_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      max_contact_stability: {type: number, minimum: 0}
       cone:
         type: object
         additionalProperties: false

@@ -62,9 +62,11 @@ def hertz_mindlin(delta, nx, ny, nz, vrx, vry, vrz, shx, shy, shz,
     Returns
     -------
     tuple
-        ``(fn, fn_elastic, ftx, fty, ftz, shx, shy, shz)``: total normal force magnitude
-        (repulsive positive, acts on *i* along ``-n``) [N], its elastic part [N], the
-        tangential force on *i* [N] and the updated spring displacement [m].
+        ``(fn, fn_elastic, ftx, fty, ftz, shx, shy, shz, kn, kt)``: total normal force
+        magnitude (repulsive positive, acts on *i* along ``-n``) [N], its elastic part [N],
+        the tangential force on *i* [N], the updated spring displacement [m] and the
+        contact's normal and tangential stiffness S_n, S_t at this overlap [N/m] (for the
+        engine's stability monitor).
     """
     sqrt_rd = math.sqrt(r_star * delta)
     kn = 2.0 * e_star * sqrt_rd
@@ -101,4 +103,4 @@ def hertz_mindlin(delta, nx, ny, nz, vrx, vry, vrz, shx, shy, shz,
         ftx = fsx - ct * vtx
         fty = fsy - ct * vty
         ftz = fsz - ct * vtz
-    return fn, fn_el, ftx, fty, ftz, shx, shy, shz
+    return fn, fn_el, ftx, fty, ftz, shx, shy, shz, kn, kt

@@ -16,8 +16,21 @@ acting against each body's *own* spin) is accumulated as a scalar magnitude per 
 applied in the kicks so that it can reduce |ω| at most to zero within a step: the literal
 model reverses the spin every step and a pack never comes to rest.
 
+Stability monitor. The Rayleigh time bounds the step for a contact at small overlap, but
+Hertz stiffness grows with the overlap (S ∝ √δ): under a cone pressing soft particles by
+half a radius a contact's own frequency rises well above what the Rayleigh time assumes,
+and a step chosen from it at the start of a run can become locally unstable late in the
+run (``docs/puncture.md``, "Why the earlier rule failed"). Every force evaluation
+therefore takes, for each touching pair and particle–wall contact, the larger of its two
+two-body frequencies, ω² = S_n (1/m_i + 1/m_j) (normal) and
+ω² = S_t (1/m_i + 1/m_j + R_i²/I_i + R_j²/I_j) (tangential with the spins, 2.5× the normal
+one for solid spheres), and the step compares ω·dt with ``max_stability`` (a lone undamped
+contact is stable below 2; with several contacts per particle and damping the measured
+onset was 1.0–1.1). The largest ω·dt of a call is kept in ``stab[0]``.
+
 Failure codes returned in ``info[0]``: 0 ok, 1 NaN, 2 particle left the domain,
-3 particle–particle overlap above the limit, 4 particle–wall overlap above the limit.
+3 particle–particle overlap above the limit, 4 particle–wall overlap above the limit,
+5 / 6 a particle–particle / particle–wall contact above the stability limit.
 ``info[1]`` is the step (within the call), ``info[2]``/``info[3]`` the particle(s) or wall;
 ``info[4]`` counts particles removed for leaving the domain when ``remove_lost`` is set
 (EDEM's behaviour; otherwise leaving the domain is a failure).
@@ -36,7 +49,7 @@ from .neighbours import half_pairs, merge_history, wall_candidates
 from .settings import CACHE, JIT
 from .walls import wall_contact
 
-OK, NAN, LEFT_DOMAIN, PAIR_OVERLAP, WALL_OVERLAP = 0, 1, 2, 3, 4
+OK, NAN, LEFT_DOMAIN, PAIR_OVERLAP, WALL_OVERLAP, PAIR_UNSTABLE, WALL_UNSTABLE = range(7)
 
 # columns of the material-pair table
 T_ESTAR, T_GSTAR, T_DAMP, T_MUS, T_MUR = range(5)
@@ -46,15 +59,20 @@ T_ESTAR, T_GSTAR, T_DAMP, T_MUS, T_MUR = range(5)
 def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab,
                    pi, pj, psh, nbonds, bi, bj, bstate, bintact, bwork, bparams, invI,
                    wkind, wgeom, wmat, wvel, wdisp, wactive, wowner, wref,
-                   cp, ck, csh, wforce, wtorque, dt, clamp_normal, max_overlap, info):
+                   cp, ck, csh, wforce, wtorque, dt, clamp_normal, max_overlap, max_stability,
+                   info):
     """Evaluate all forces and torques at the current state.
 
     Returns
     -------
     tuple
-        ``(contacts, broken)``: number of overlapping particle pairs and of bonds that
-        broke in this evaluation.
+        ``(contacts, broken, w2)``: number of overlapping particle pairs, of bonds that
+        broke in this evaluation, and the largest two-body contact frequency squared
+        [rad²/s²] (see the module notes; a contact above ``max_stability``/dt sets
+        ``info``; ``max_stability`` ≤ 0 switches the check off).
     """
+    w2max = 0.0
+    lim2 = (max_stability / dt) ** 2 if max_stability > 0.0 else math.inf
     n = pos.shape[0]
     for i in range(n):
         rollm[i] = 0.0
@@ -109,10 +127,16 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         vrz = vel[i, 2] - vel[j, 2] + sx * ny - sy * nx
         mi = mat[i]
         mj = mat[j]
-        fn, fe, ftx, fty, ftz, shx, shy, shz = hertz_mindlin(
+        fn, fe, ftx, fty, ftz, shx, shy, shz, kn, kt = hertz_mindlin(
             delta, nx, ny, nz, vrx, vry, vrz, psh[p, 0], psh[p, 1], psh[p, 2],
             mtab[mi, mj, T_ESTAR], mtab[mi, mj, T_GSTAR], mtab[mi, mj, T_DAMP],
             ri * rj / rsum, 1.0 / inv_sum, mtab[mi, mj, T_MUS], dt, clamp_normal)
+        w2 = max(kn * inv_sum, kt * (inv_sum + ri * ri * invI[i] + rj * rj * invI[j]))
+        w2max = max(w2max, w2)
+        if w2 > lim2 and info[0] == OK:
+            info[0] = PAIR_UNSTABLE
+            info[2] = i
+            info[3] = j
         psh[p, 0] = shx
         psh[p, 1] = shy
         psh[p, 2] = shz
@@ -175,10 +199,16 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         vrz = vel[i, 2] - wvel[k, 2] + ri * (omg[i, 0] * ny - omg[i, 1] * nx)
         mi = mat[i]
         mw = wmat[k]
-        fn, fe, ftx, fty, ftz, shx, shy, shz = hertz_mindlin(
+        fn, fe, ftx, fty, ftz, shx, shy, shz, kn, kt = hertz_mindlin(
             delta, nx, ny, nz, vrx, vry, vrz, csh[c, 0], csh[c, 1], csh[c, 2],
             mtab[mi, mw, T_ESTAR], mtab[mi, mw, T_GSTAR], mtab[mi, mw, T_DAMP],
             ri, 1.0 / invm[i], mtab[mi, mw, T_MUS], dt, clamp_normal)
+        w2 = max(kn * invm[i], kt * (invm[i] + ri * ri * invI[i]))
+        w2max = max(w2max, w2)
+        if w2 > lim2 and info[0] == OK:
+            info[0] = WALL_UNSTABLE
+            info[2] = i
+            info[3] = k
         csh[c, 0] = shx
         csh[c, 1] = shy
         csh[c, 2] = shz
@@ -205,7 +235,7 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         wtorque[w, 0] -= ly * fz - lz * fy
         wtorque[w, 1] -= lz * fx - lx * fz
         wtorque[w, 2] -= lx * fy - ly * fx
-    return contacts, broken
+    return contacts, broken, w2max
 
 
 @njit(inline="always", **JIT, cache=False)
@@ -252,8 +282,8 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
             mtab, pi, pj, psh, xref, skin, lo, hi,
             nbonds, bi, bj, bstate, bintact, bond_id, bwork, bparams,
             wkind, wgeom, wmat, wvel, wdisp, wactive, wowner, wref, wdisp_ref,
-            cp, ck, csh, wforce, wtorque, wforce_sum, clamp_normal, max_overlap, remove_lost,
-            info):
+            cp, ck, csh, wforce, wtorque, wforce_sum, clamp_normal, max_overlap, max_stability,
+            remove_lost, stab, info):
     """Advance the system by up to ``n_steps`` velocity-Verlet steps.
 
     ``frc``/``trq``/``rollm`` must hold the forces of the current state on entry (call
@@ -261,7 +291,8 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
     wall reaction forces of every step (for interval means). Lists that a rebuild
     replaces are returned. At each rebuild the bonds broken since the previous one are
     moved behind the first ``nbonds`` columns (:func:`~plugcal.dem.bond.compact_bonds`);
-    the number of columns still in use is returned.
+    the number of columns still in use is returned. ``stab[0]`` is raised to the largest
+    contact ω·dt of the steps taken (:func:`compute_forces`).
 
     Returns
     -------
@@ -353,12 +384,14 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
             nbonds = compact_bonds(nbonds, bi, bj, bstate, bintact, bond_id)
             rebuilds += 1
         # --- forces at the new positions, then the second half kick
-        contacts, nb = compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity,
-                                      mtab, pi, pj, psh, nbonds, bi, bj, bstate, bintact,
-                                      bwork, bparams, invI, wkind, wgeom, wmat, wvel, wdisp, wactive,
-                                      wowner, wref, cp, ck, csh, wforce, wtorque, dt,
-                                      clamp_normal, max_overlap, info)
+        contacts, nb, w2 = compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat,
+                                          gravity, mtab, pi, pj, psh, nbonds, bi, bj, bstate,
+                                          bintact, bwork, bparams, invI, wkind, wgeom, wmat,
+                                          wvel, wdisp, wactive, wowner, wref, cp, ck, csh,
+                                          wforce, wtorque, dt, clamp_normal, max_overlap,
+                                          max_stability, info)
         broken += nb
+        stab[0] = max(stab[0], math.sqrt(w2) * dt)
         for w in range(wforce.shape[0]):
             for a in range(3):
                 wforce_sum[w, a] += wforce[w, a]

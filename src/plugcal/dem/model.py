@@ -324,10 +324,17 @@ class Options:
     auto_dt_bond_fraction, auto_dt_rayleigh_fraction : float
         ``dt: auto`` = min(``auto_dt_rayleigh_fraction`` × the Rayleigh time,
         ``auto_dt_bond_fraction`` × the bond network's stability limit 2/ω_max); each in
-        (0, 1). 0.15 and 0.35 because stability is not accuracy: a bonded block's failure
-        under the cone converges in the time step well inside the stability limit, and the
-        peak force of the paper-scale design points was up to 52 % low at the former 0.2
-        and 0.5 (docs/puncture.md "Time step across the design").
+        (0, 1). 0.15 and 0.5: the Rayleigh time does not see a contact stiffened by its
+        load, and at 0.2 of it the contacts under the cone went unstable late in the
+        stroke at some design points (peak force up to 52 % low; ``max_contact_stability``
+        below now stops such a run); 0.5 of the bond limit agreed with 0.35 and 0.25
+        wherever the contacts stayed stable (docs/puncture.md "Time step across the design").
+    max_contact_stability : float
+        Stop with an error when a contact's two-body frequency ω (normal, or tangential
+        with the spins; Hertz stiffness at the current overlap) exceeds this limit / dt:
+        the step has become too large for a contact under load, which the Rayleigh time
+        does not see. 1.0 (the measured onset of the instability was 1.0–1.1); 0 switches
+        the check off.
     """
 
     clamp_normal_force: bool = False
@@ -335,14 +342,18 @@ class Options:
     skin: float | None = None
     lost_particles: str = "error"
     threads: int = 1
-    auto_dt_bond_fraction: float = 0.35
+    auto_dt_bond_fraction: float = 0.5
     auto_dt_rayleigh_fraction: float = 0.15
+    max_contact_stability: float = 1.0
 
     def __post_init__(self):
         if self.lost_particles not in ("error", "remove"):
             raise PlugcalError(f"options.lost_particles must be 'error' or 'remove', got {self.lost_particles!r}")
         if not self.max_overlap_fraction > 0:
             raise PlugcalError("options.max_overlap_fraction must be > 0")
+        if not self.max_contact_stability >= 0:
+            raise PlugcalError(f"options.max_contact_stability must be >= 0 (0 = off), got "
+                               f"{self.max_contact_stability!r}")
         if isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1:
             raise PlugcalError(f"options.threads must be an integer >= 1, got {self.threads!r}")
         for key in ("auto_dt_bond_fraction", "auto_dt_rayleigh_fraction"):

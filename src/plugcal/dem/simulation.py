@@ -19,7 +19,8 @@ import numpy as np
 from ..errors import PlugcalError
 from . import settings  # noqa: F401  (configures the numba cache before numba compiles)
 from .bond import bond_arrays, bond_parameters
-from .engine import LEFT_DOMAIN, NAN, OK, PAIR_OVERLAP, WALL_OVERLAP, advance, compute_forces
+from .engine import (LEFT_DOMAIN, NAN, OK, PAIR_OVERLAP, PAIR_UNSTABLE, WALL_OVERLAP,
+                     WALL_UNSTABLE, advance, compute_forces)
 from .model import NORMAL_STRESS_MODES, Cone, FrustumMould, Plane, Scene
 from .neighbours import half_pairs, merge_history, wall_candidates
 from .properties import (bond_network_frequency, bond_time_limit, damping_factor,
@@ -28,6 +29,20 @@ from .walls import CONE, GEOM_WIDTH, PLANE
 
 class SimulationError(PlugcalError):
     """The run became unphysical (NaN, particle lost, overlap too large)."""
+
+
+class UnstableStepError(SimulationError):
+    """A contact under load became too stiff for the time step (``max_contact_stability``).
+
+    ``dt`` [s] is the step, ``time`` [s] when it happened and ``stability`` the largest
+    contact ω·dt since the last output (at or above the limit) [-].
+    """
+
+    def __init__(self, message, dt, time, stability):
+        super().__init__(message)
+        self.dt = dt
+        self.time = time
+        self.stability = stability
 
 
 @dataclass
@@ -45,6 +60,7 @@ class Record:
     contacts: int
     kinetic_energy: float        # translational + rotational [J]
     lost_particles: int          # removed so far because they left the domain
+    contact_stability: float     # largest contact omega*dt since the last sample [-]
 
 
 class Simulation:
@@ -96,6 +112,8 @@ class Simulation:
         self._bintact = np.zeros(0, np.bool_)
         self._bparams = np.zeros(11)
         self._info = np.zeros(5, np.int64)
+        self._stab = np.zeros(1)       # largest contact omega*dt since the last record
+        self.max_contact_stability = 0.0
         self._next_output = None
         self._rebuild_lists()
         self._compute_forces()
@@ -321,15 +339,26 @@ class Simulation:
         self._xref[:] = self._pos
         self._wdisp_ref[:] = self._wdisp
 
-    def _compute_forces(self):
-        self.contacts, _ = compute_forces(
+    def _force_pass(self, nbonds=0, pairs=None, dt=None):
+        """One :func:`~plugcal.dem.engine.compute_forces` call on this simulation's arrays:
+        its first ``nbonds`` bonds, its pair list or ``pairs`` = (pi, pj, shear), its time
+        step or ``dt`` [s]. Returns what the kernel returns; ``info`` is left to the caller.
+        """
+        pi, pj, psh = (self._pi, self._pj, self._psh) if pairs is None else pairs
+        opt = self.scene.options
+        return compute_forces(
             self._pos, self._vel, self._omg, self._frc, self._trq, self._rollm, self._rad,
-            self._invm, self._mat, self._gravity, self._mtab, self._pi, self._pj, self._psh,
-            0, self._bi, self._bj, self._bstate, self._bintact, self._bwork, self._bparams,
+            self._invm, self._mat, self._gravity, self._mtab, pi, pj, psh,
+            nbonds, self._bi, self._bj, self._bstate, self._bintact, self._bwork, self._bparams,
             self._invI, self._wkind, self._wgeom, self._wmat, self._wvel, self._wdisp, self._wactive,
             self._wowner, self._wref, self._cp, self._ck, self._csh, self._wforce,
-            self._wtorque, self.dt, self.scene.options.clamp_normal_force,
-            self.scene.options.max_overlap_fraction, self._info)
+            self._wtorque, self.dt if dt is None else dt, opt.clamp_normal_force,
+            opt.max_overlap_fraction, opt.max_contact_stability, self._info)
+
+    def _compute_forces(self):
+        # the forces of the initial state (before any bond has formed)
+        self.contacts, _, w2 = self._force_pass()
+        self._stab[0] = max(self._stab[0], math.sqrt(w2) * self.dt)
         self._check_info()
 
     def _check_info(self, steps_done=0):
@@ -346,9 +375,18 @@ class Simulation:
         elif code == PAIR_OVERLAP:
             what = (f"particles {i} and {int(self._order[self._info[3]])} overlap by more than "
                     f"{self.scene.options.max_overlap_fraction:g} of the radius")
-        else:
+        elif code == WALL_OVERLAP:
             what = (f"particle {i} overlaps wall {self.wall_names[self._wowner[self._info[3]]]!r} "
                     f"by more than {self.scene.options.max_overlap_fraction:g} of its radius")
+        else:
+            other = (f"particle {int(self._order[self._info[3]])}" if code == PAIR_UNSTABLE else
+                     f"wall {self.wall_names[self._wowner[self._info[3]]]!r}")
+            lim = self.scene.options.max_contact_stability
+            raise UnstableStepError(
+                f"unstable time step at step {step} (t = {t:.6g} s): the contact of particle "
+                f"{i} with {other} is stiffer under load than dt = {self.dt:.3g} s can "
+                f"integrate (omega*dt > {lim:g}, options.max_contact_stability); reduce dt",
+                self.dt, t, float(self._stab[0]))
         raise SimulationError(f"simulation failed at step {step} (t = {t:.6g} s): {what}; "
                               f"reduce dt (now {self.dt:.3g} s) or check the set-up")
 
@@ -520,7 +558,8 @@ class Simulation:
                 self._wdisp, self._wactive, self._wowner, self._wref, self._wdisp_ref, self._cp, self._ck,
                 self._csh, self._wforce, self._wtorque, self._wforce_sum,
                 self.scene.options.clamp_normal_force, self.scene.options.max_overlap_fraction,
-                self.scene.options.lost_particles == "remove", self._info)
+                self.scene.options.max_contact_stability,
+                self.scene.options.lost_particles == "remove", self._stab, self._info)
             self.wall_seconds += _time.perf_counter() - t0
             self.bonds_broken += int(broken)
             self.rebuilds += int(rebuilds)
@@ -549,7 +588,10 @@ class Simulation:
             wall_force_mean=mean_force.copy(), wall_torque=self._wtorque.copy(),
             wall_position=pos, bonds_intact=int(self._bintact.sum()),
             bonds_broken=self.bonds_broken, contacts=int(self.contacts),
-            kinetic_energy=self.kinetic_energy(), lost_particles=self.lost_particles))
+            kinetic_energy=self.kinetic_energy(), lost_particles=self.lost_particles,
+            contact_stability=float(self._stab[0])))
+        self.max_contact_stability = max(self.max_contact_stability, float(self._stab[0]))
+        self._stab[0] = 0.0
         track = self.scene.output.track
         if len(track):
             idx = self._rank[np.asarray(track, np.int64)]
@@ -572,4 +614,5 @@ class Simulation:
                 "bonds_formed": self.bonds_formed, "bonds_broken": self.bonds_broken,
                 "contacts": int(self.contacts), "neighbour_rebuilds": self.rebuilds,
                 "lost_particles": self.lost_particles,
+                "max_contact_stability": max(self.max_contact_stability, float(self._stab[0])),
                 "skin_m": self.skin}

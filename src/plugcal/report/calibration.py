@@ -14,6 +14,7 @@ import pandas as pd
 import yaml
 
 from ..io import read_json
+from ..specimen.setup import puncture_spec_from_config
 from .html import Page
 
 DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N/m^3"),
@@ -82,7 +83,9 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
         tsv = Path("results/benchmarks/dem_puncture") / stage / f"{run}.tsv"
         res = read_json(d / "result.json")
         row = {"stage": stage, "run": run, "particles": res["particles"], "steps": res["steps"],
-               "dt_s": res["dt_s"], "dem_wall_s": res["wall_seconds"],
+               "dt_s": res["dt_s"], "restarts": len(res.get("dt_restarts", [])),
+               "max_contact_stability": res.get("max_contact_stability", np.nan),
+               "dem_wall_s": res["wall_seconds"],
                "particle_steps_per_s": res["particle_steps_per_second"]}
         if tsv.is_file():
             b = pd.read_csv(tsv, sep="\t")
@@ -92,15 +95,28 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _time_step_row(dt, used, rayleigh_fraction, bond_fraction) -> dict:
-    """The assumptions-table row of the time step, with the values the DEM jobs used [s]."""
+def _time_step_row(spec, used, restarts) -> dict:
+    """The assumptions-table row of the time step: the rule of the :class:`PunctureSpec`
+    ``spec``, the steps the DEM jobs used [s] and how many of them were rerun smaller."""
+    from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
+
     span = f"{min(used):.3g}–{max(used):.3g} s over {len(used)} DEM runs" if used else "no runs"
-    if dt == "auto":
-        return {"item": "time step", "value": f"auto per design point: {span}",
-                "why": f"min({rayleigh_fraction:g} x Rayleigh time, {bond_fraction:g} x the bond network's exact stability limit 2/omega_max): "
-                       "stable is not converged. At 0.2 and 0.5 (stable) the peak force was up to 52 % low at screening corners; "
-                       "0.15 and 0.35 are where it stopped changing (within 2.3 %, a chaotic failure's resolution) at the 16 screening points (docs/puncture.md)"}
-    return {"item": "time step", "value": f"{float(dt):g} s", "why": f"fixed in the config ({span})"}
+    guard = (f"stability monitor at omega*dt = {spec.max_contact_stability:g} (Hertz stiffness at the current overlap)"
+             if spec.max_contact_stability > 0 else "stability monitor off")
+    if spec.dt != "auto":
+        return {"item": "time step", "value": f"{float(spec.dt):g} s", "why": f"fixed in the config ({span}); {guard}"}
+    rule = (f"min({spec.dt_rayleigh_fraction:g} x Rayleigh time, {spec.dt_bond_fraction:g} x the bond network's exact "
+            f"stability limit 2/omega_max); {guard}, a run it stops is rerun at {RESTART_DT_FACTOR:g} x dt "
+            f"({restarts} of {len(used)} were)")
+    default = PunctureSpec()
+    if (spec.dt_rayleigh_fraction, spec.dt_bond_fraction, spec.max_contact_stability) == (
+            default.dt_rayleigh_fraction, default.dt_bond_fraction, default.max_contact_stability):
+        why = (f"{rule}. The defaults: a contact squeezed by the cone stiffens with its overlap, which the Rayleigh time "
+               "does not see; at 0.2 of it such contacts went unstable late in the stroke at some design points and the "
+               "peak force was up to 52 % low (docs/puncture.md)")
+    else:
+        why = f"{rule}; not plugcal's defaults, whose evidence is in docs/puncture.md"
+    return {"item": "time step", "value": f"auto per design point: {span}", "why": why}
 
 
 def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
@@ -155,8 +171,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
          "why": "the paper gives no probe geometry"},
         {"item": "force protocol", "value": f"cone reaction averaged per {p['output_interval']*1e3:g} ms, smoothed over {p['smoothing_stroke']*1e3:g} mm of stroke; max over the forward stroke",
          "why": "DEM force noise would otherwise inflate the maximum; raw and 10 Hz-sampled maxima are reported too"},
-        _time_step_row(p["dt"], timings["dt_s"].tolist() if len(timings) else [],
-                       p["dt_rayleigh_fraction"], p["dt_bond_fraction"]),
+        _time_step_row(puncture_spec_from_config(cfg), timings["dt_s"].tolist() if len(timings) else [],
+                       int(timings["restarts"].sum()) if len(timings) else 0),
         {"item": "bond model switches", "value": f"normal stress {p['normal_stress']}, bond damping {p['bond_damping_ratio']:g}, normal-force clamp {p['clamp_normal_force']}",
          "why": "EDEM-parity defaults (see docs/validation.md)"},
         {"item": "'dynamic friction' of Table 1", "value": "EDEM rolling friction (standard, constant torque)", "why": "EDEM pairs have e, μs, μr only"},

@@ -23,6 +23,12 @@ inflate it): the reaction on the cone is averaged over every output interval (1 
 ``smoothing_stroke`` of stroke (default 0.5 mm); the maximum of that smoothed curve over
 the forward stroke is ``max_force_n``. Also reported: the unsmoothed maximum of the
 interval means and the maximum of the 10 Hz samples that the physical test records.
+
+Time step: with ``dt: auto`` the step is chosen before the run (Rayleigh time, bond
+network), but a contact squeezed by the cone stiffens with its overlap; when the engine's
+stability monitor stops a run (``options.max_contact_stability``), the test is run again
+from the start with ``RESTART_DT_FACTOR`` × the step, and ``result.json`` lists each
+restart (``dt_restarts``). A fixed ``dt`` is never changed: the error is reported.
 """
 
 from __future__ import annotations
@@ -55,6 +61,11 @@ FACTOR_LIMITS = {
 
 #: half-width of the puncture domain in x and y, in units of the block's top side
 DOMAIN_HALF_WIDTH = 2.0
+
+#: with ``dt: auto``, the step of a rerun after the stability monitor stopped a run, as a
+#: fraction of the step that failed; and how many reruns before giving up
+RESTART_DT_FACTOR = 0.8
+MAX_RESTARTS = 4
 
 
 @dataclass(frozen=True)
@@ -129,7 +140,7 @@ class PunctureSpec:
     do_return: bool = False
     return_distance: float = 0.005
     dt: float | str = 1.0e-5
-    dt_bond_fraction: float = 0.35
+    dt_bond_fraction: float = 0.5
     dt_rayleigh_fraction: float = 0.15
     output_interval: float = 1.0e-3
     sample_interval: float = 0.1
@@ -138,6 +149,7 @@ class PunctureSpec:
     bond_damping_ratio: float = 0.0
     clamp_normal_force: bool = False
     max_overlap_fraction: float = 0.5
+    max_contact_stability: float = 1.0
     cone: ConeSpec = field(default_factory=ConeSpec)
 
     def validate(self):
@@ -154,6 +166,9 @@ class PunctureSpec:
                 raise PlugcalError(f"puncture.{key} must be in (0, 1), got {getattr(self, key)!r}")
         if self.start_gap < 0:
             raise PlugcalError("puncture.start_gap must be >= 0")
+        if not self.max_contact_stability >= 0:
+            raise PlugcalError(f"puncture.max_contact_stability must be >= 0 (0 = off), got "
+                               f"{self.max_contact_stability!r}")
         c = self.cone
         if not 0 < c.included_angle < 180 or not c.base_diameter > 0 or c.shank_height < 0:
             raise PlugcalError("puncture.cone: included_angle in (0, 180), base_diameter > 0, shank_height >= 0")
@@ -195,11 +210,40 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
     dict
         ``result`` (JSON-ready record), ``curve`` (dense DataFrame), ``samples``
         (10 Hz DataFrame) and ``simulation`` (the finished :class:`Simulation`).
+
+    Notes
+    -----
+    With ``spec.dt == "auto"`` a run stopped by the stability monitor is rerun from the
+    start with a smaller fixed step (module notes); the hooks then see the stopped run's
+    records too.
     """
-    from ..dem import BondModel, Cone, Simulation
+    from ..dem.simulation import UnstableStepError
 
     spec.validate()
     t_wall = time.perf_counter()
+    restarts = []
+    dt = spec.dt
+    while True:
+        try:
+            out = _puncture(block, params, spec, dt, materials, interactions, progress, snapshot,
+                            on_record, t_wall)
+            break
+        except UnstableStepError as err:
+            if spec.dt != "auto" or len(restarts) == MAX_RESTARTS:
+                raise
+            failed = err.dt
+            restarts.append({"dt_s": failed, "t_s": err.time, "contact_stability": err.stability})
+            dt = RESTART_DT_FACTOR * failed
+    out["result"]["dt_restarts"] = restarts
+    out["result"]["wall_seconds"] = time.perf_counter() - t_wall
+    return out
+
+
+def _puncture(block, params, spec, dt, materials, interactions, progress, snapshot, on_record,
+              t_wall):
+    """One attempt of :func:`run_puncture` with the time step ``dt`` (``"auto"`` or [s])."""
+    from ..dem import BondModel, Cone, Simulation
+
     height = block.top
     stroke = spec.depth_fraction * height
     cone = spec.cone
@@ -215,9 +259,10 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
                      shank_height=cone.shank_height)
     crad = np.maximum(params.contact_radius, block.r)
     scene = block_scene(block.x, block.r, block.spec, materials, interactions, duration=0.0,
-                        contact_radius=crad, bonds=bonds, extra_walls=[cone_wall], dt=spec.dt)
+                        contact_radius=crad, bonds=bonds, extra_walls=[cone_wall], dt=dt)
     scene.options.clamp_normal_force = spec.clamp_normal_force
     scene.options.max_overlap_fraction = spec.max_overlap_fraction
+    scene.options.max_contact_stability = spec.max_contact_stability
     scene.options.auto_dt_bond_fraction = spec.dt_bond_fraction
     scene.options.auto_dt_rayleigh_fraction = spec.dt_rayleigh_fraction
     scene.options.lost_particles = "remove"
@@ -324,6 +369,7 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
         "bonds_per_particle": 2.0 * sim.bonds_formed / block.n,
         "steps": sim.step,
         "dt_s": sim.dt,
+        "max_contact_stability": sim.summary()["max_contact_stability"],
         "wall_seconds": wall,
         "kernel_seconds": sim.wall_seconds,
         "particle_steps_per_second": block.n * sim.step / max(sim.wall_seconds, 1e-12),
