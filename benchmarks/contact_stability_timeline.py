@@ -27,7 +27,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import puncture  # noqa: E402
+from paper_block import design_point, puncture  # noqa: E402
 
 from plugcal.io import read_yaml  # noqa: E402
 
@@ -58,10 +58,7 @@ def main(argv=None):
     ap.add_argument("--csv", help="also write every record of every step here")
     args = ap.parse_args(argv)
     cfg = read_yaml(args.config)
-    row = pd.read_csv(Path(args.results) / args.stage / "design.csv").set_index("run").loc[args.run]
-    point = {f["key"]: float(row[f["name"]]) for f in cfg["factors"]}
-    seed = int(row["block_seed"]) if "block_seed" in row.index else int(cfg["seed"])
-    block = Path(args.results) / "blocks" / f"seed{seed}.npz"
+    point, seed, block = design_point(args.results, args.stage, args.run, cfg)
     dts = [float(d) for d in args.dts.split(",") if d]
     configs = []
     for dt in dts:

@@ -3,6 +3,7 @@
 Imported by the scripts next to it (``from paper_block import bonded_block``), with
 
 * :func:`puncture`: one whole puncture test, as a workflow job runs it;
+* :func:`design_point`: a finished workflow's design point, with its specimen;
 * :func:`force_evaluation`, :func:`bond_evaluation`: one call of the engine's force pass
   or bond kernel on a simulation's own arrays;
 * :func:`engine_module_at`: an engine module as an older commit had it (for side-by-side
@@ -59,6 +60,18 @@ def puncture(config, block, params, **hooks):
     materials, interactions = materials_from_config(cfg)
     return run_puncture(Block.load(block), BondParams.from_mapping(point), puncture_spec_from_config(cfg),
                         materials, interactions, **hooks)
+
+
+def design_point(results, stage, run, cfg):
+    """Run ``run`` of ``stage`` in a finished workflow's ``results`` directory: its bond
+    parameters (from the stage's ``design.csv``, keyed as ``cfg['factors']`` name them),
+    the seed of the specimen the stage used for it and that specimen's file."""
+    import pandas as pd
+
+    row = pd.read_csv(Path(results) / stage / "design.csv").set_index("run").loc[run]
+    point = {f["key"]: float(row[f["name"]]) for f in cfg["factors"]}
+    seed = int(row["block_seed"]) if "block_seed" in row.index else int(cfg["seed"])
+    return point, seed, Path(results) / "blocks" / f"seed{seed}.npz"
 
 
 def force_evaluation(s, nbonds=None, pairs=None, dt=None):

@@ -29,7 +29,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from paper_block import puncture  # noqa: E402
+from paper_block import design_point, puncture  # noqa: E402
 
 from plugcal.io import read_yaml  # noqa: E402
 from plugcal.specimen.puncture import PunctureSpec  # noqa: E402
@@ -76,18 +76,12 @@ def main(argv=None):
     ap.add_argument("--csv", help="also write the table here")
     args = ap.parse_args(argv)
     cfg = read_yaml(args.config)
-    results = Path(args.results)
-    design = pd.read_csv(results / args.stage / "design.csv").set_index("run")
-    keys = {f["name"]: f["key"] for f in cfg["factors"]}
     jobs = []
     for run in (int(r) for r in args.runs.split(",")):
-        row = design.loc[run]
-        point = {key: float(row[name]) for name, key in keys.items()}
-        seed = int(row["block_seed"]) if "block_seed" in row.index else int(cfg["seed"])
+        point, seed, block = design_point(args.results, args.stage, run, cfg)
         print(f"{args.stage} run {run} on specimen {seed}: " +
               ", ".join(f"{k} {v:g}" for k, v in point.items()))
-        jobs += [(run, label, c, results / "blocks" / f"seed{seed}.npz", point)
-                 for label, c in variants(cfg, args.rules, args.dts)]
+        jobs += [(run, label, c, block, point) for label, c in variants(cfg, args.rules, args.dts)]
     rows = []
     with ProcessPoolExecutor(args.jobs) as pool:
         futures = [pool.submit(_one, c, block, point) for _, _, c, block, point in jobs]

@@ -113,7 +113,7 @@ class Simulation:
         self._bparams = np.zeros(11)
         self._info = np.zeros(5, np.int64)
         self._stab = np.zeros(1)       # largest contact omega*dt since the last record
-        self.max_contact_stability = 0.0
+        self._stab_recorded = 0.0      # ... over the records already taken
         self._next_output = None
         self._rebuild_lists()
         self._compute_forces()
@@ -590,7 +590,7 @@ class Simulation:
             bonds_broken=self.bonds_broken, contacts=int(self.contacts),
             kinetic_energy=self.kinetic_energy(), lost_particles=self.lost_particles,
             contact_stability=float(self._stab[0])))
-        self.max_contact_stability = max(self.max_contact_stability, float(self._stab[0]))
+        self._stab_recorded = self.max_contact_stability
         self._stab[0] = 0.0
         track = self.scene.output.track
         if len(track):
@@ -600,6 +600,11 @@ class Simulation:
                 self._omg[idx]]))
 
     # ------------------------------------------------------------ summaries
+    @property
+    def max_contact_stability(self) -> float:
+        """Largest contact ω·dt so far (the stability monitor's quantity) [-]."""
+        return max(self._stab_recorded, float(self._stab[0]))
+
     @property
     def lost_particles(self) -> int:
         """Particles removed because they left the domain (``lost_particles: remove``)."""
@@ -614,5 +619,5 @@ class Simulation:
                 "bonds_formed": self.bonds_formed, "bonds_broken": self.bonds_broken,
                 "contacts": int(self.contacts), "neighbour_rebuilds": self.rebuilds,
                 "lost_particles": self.lost_particles,
-                "max_contact_stability": max(self.max_contact_stability, float(self._stab[0])),
+                "max_contact_stability": self.max_contact_stability,
                 "skin_m": self.skin}

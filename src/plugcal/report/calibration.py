@@ -14,6 +14,7 @@ import pandas as pd
 import yaml
 
 from ..io import read_json
+from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
 from ..specimen.setup import puncture_spec_from_config
 from .html import Page
 
@@ -98,8 +99,6 @@ def _benchmarks(run_dirs) -> pd.DataFrame:
 def _time_step_row(spec, used, restarts) -> dict:
     """The assumptions-table row of the time step: the rule of the :class:`PunctureSpec`
     ``spec``, the steps the DEM jobs used [s] and how many of them were rerun smaller."""
-    from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
-
     span = f"{min(used):.3g}–{max(used):.3g} s over {len(used)} DEM runs" if used else "no runs"
     guard = (f"stability monitor at omega*dt = {spec.max_contact_stability:g} (Hertz stiffness at the current overlap)"
              if spec.max_contact_stability > 0 else "stability monitor off")

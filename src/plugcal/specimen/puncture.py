@@ -235,13 +235,13 @@ def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials
             restarts.append({"dt_s": failed, "t_s": err.time, "contact_stability": err.stability})
             dt = RESTART_DT_FACTOR * failed
     out["result"]["dt_restarts"] = restarts
-    out["result"]["wall_seconds"] = time.perf_counter() - t_wall
     return out
 
 
 def _puncture(block, params, spec, dt, materials, interactions, progress, snapshot, on_record,
               t_wall):
-    """One attempt of :func:`run_puncture` with the time step ``dt`` (``"auto"`` or [s])."""
+    """One attempt of :func:`run_puncture` with the time step ``dt`` (``"auto"`` or [s]);
+    ``t_wall`` is when the first attempt started, so the wall time covers every attempt."""
     from ..dem import BondModel, Cone, Simulation
 
     height = block.top
@@ -369,7 +369,7 @@ def _puncture(block, params, spec, dt, materials, interactions, progress, snapsh
         "bonds_per_particle": 2.0 * sim.bonds_formed / block.n,
         "steps": sim.step,
         "dt_s": sim.dt,
-        "max_contact_stability": sim.summary()["max_contact_stability"],
+        "max_contact_stability": sim.max_contact_stability,
         "wall_seconds": wall,
         "kernel_seconds": sim.wall_seconds,
         "particle_steps_per_second": block.n * sim.step / max(sim.wall_seconds, 1e-12),
