@@ -9,7 +9,8 @@ only at an output interval (or on a failure). One step is
    allows (history carried over);
 4. forces: gravity, Hertz–Mindlin for every overlapping pair (bonded or not: EDEM adds the
    base model to the bond), the bonds, the walls;
-5. second half kick.
+5. second half kick (done in the next step's sweep over the particles, together with
+   its first half kick; after the last step of a call, on its own).
 
 Rolling friction (EDEM "standard": a constant torque −μ_r F_n R_i ω̂_i per contact,
 acting against each body's *own* spin) is accumulated as a scalar magnitude per body and
@@ -18,9 +19,9 @@ model reverses the spin every step and a pack never comes to rest.
 
 Stability monitor. The Rayleigh time bounds the step for a contact at small overlap, but
 Hertz stiffness grows with the overlap (S ∝ √δ): under a cone pressing soft particles by
-half a radius a contact's own frequency rises well above what the Rayleigh time assumes,
-and a step chosen from it at the start of a run can become locally unstable late in the
-run (``docs/puncture.md``, "Why the earlier rule failed"). Every force evaluation
+up to two thirds of a radius a contact's own frequency rises well above what the Rayleigh
+time assumes, and a step chosen from it at the start of a run can become locally unstable
+late in the run (``docs/puncture.md``, "Why the earlier rule failed"). Every force evaluation
 therefore takes, for each touching pair and particle–wall contact, the larger of its two
 two-body frequencies, ω² = S_n (1/m_i + 1/m_j) (normal) and
 ω² = S_t (1/m_i + 1/m_j + R_i²/I_i + R_j²/I_j) (tangential with the spins, 2.5× the normal
@@ -47,7 +48,7 @@ from .bond import bond_forces, compact_bonds
 from .contact import hertz_mindlin
 from .neighbours import half_pairs, merge_history, wall_candidates
 from .settings import CACHE, JIT
-from .walls import wall_contact
+from .walls import wall_contact_of
 
 OK, NAN, LEFT_DOMAIN, PAIR_OVERLAP, WALL_OVERLAP, PAIR_UNSTABLE, WALL_UNSTABLE = range(7)
 
@@ -182,9 +183,10 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
             csh[c, 2] = 0.0
             continue
         ri = rad[i]
-        delta, nx, ny, nz, qx, qy, qz = wall_contact(
-            wkind[k], wgeom[k], wdisp[k, 0], wdisp[k, 1], wdisp[k, 2],
-            pos[i, 0], pos[i, 1], pos[i, 2], ri)
+        delta, nx, ny, nz, qx, qy, qz = wall_contact_of(
+            wkind[k], wgeom[k, 0], wgeom[k, 1], wgeom[k, 2], wgeom[k, 3], wgeom[k, 4],
+            wgeom[k, 5], wgeom[k, 6], wgeom[k, 7], wgeom[k, 8], wdisp[k, 0], wdisp[k, 1],
+            wdisp[k, 2], pos[i, 0], pos[i, 1], pos[i, 2], ri)
         if delta <= 0.0:
             csh[c, 0] = 0.0
             csh[c, 1] = 0.0
@@ -306,11 +308,17 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
     rebuilds = 0
     steps = 0
     for step in range(n_steps):
-        # --- first half kick + drift, NaN / domain checks, largest displacement
-        dmax2 = 0.0
+        # --- the previous step's second half kick and this step's first, drift, NaN /
+        # domain checks, the two largest displacements. The two kicks are the same
+        # arithmetic as in separate sweeps over the particles (each particle's own), one
+        # sweep fewer per step; the last step's second kick follows the loop.
+        d1sq = 0.0
+        d2sq = 0.0
         for i in range(n):
             if invm[i] == 0.0:
                 continue
+            if step > 0:
+                _kick(i, h, vel, omg, frc, trq, rollm, invm, invI)
             _kick(i, h, vel, omg, frc, trq, rollm, invm, invI)
             pos[i, 0] += dt * vel[i, 0]
             pos[i, 1] += dt * vel[i, 1]
@@ -350,9 +358,15 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
             ddy = y - xref[i, 1]
             ddz = z - xref[i, 2]
             d2 = ddx * ddx + ddy * ddy + ddz * ddz
-            if d2 > dmax2:
-                dmax2 = d2
+            if d2 > d2sq:
+                if d2 > d1sq:
+                    d2sq = d1sq
+                    d1sq = d2
+                else:
+                    d2sq = d2
         if info[0] != OK:
+            # stopped between a drift and its forces: the state of the failed step, as
+            # the step left it (no second kick to add)
             return steps, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh
         # --- walls move
         wmax2 = 0.0
@@ -363,9 +377,11 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
             ddy = wdisp[k, 1] - wdisp_ref[k, 1]
             ddz = wdisp[k, 2] - wdisp_ref[k, 2]
             wmax2 = max(wmax2, ddx * ddx + ddy * ddy + ddz * ddz)
-        # --- rebuild lists when a gap of one skin could have closed unseen
-        dmax = math.sqrt(dmax2)
-        if dmax + max(dmax, math.sqrt(wmax2)) > skin:
+        # --- rebuild lists when a gap of one skin could have closed unseen: a pair left
+        # out of the list was at least a skin apart, so it can touch only once the two
+        # bodies together have moved a skin; the two particles (or the particle and the
+        # wall) that moved most bound every pair's sum
+        if math.sqrt(d1sq) + max(math.sqrt(d2sq), math.sqrt(wmax2)) > skin:
             npi, npj = half_pairs(pos, rad, skin, lo, hi)
             psh = merge_history(pi, pj, psh, npi, npj)
             pi = npi
@@ -383,7 +399,7 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
                     wdisp_ref[k, a] = wdisp[k, a]
             nbonds = compact_bonds(nbonds, bi, bj, bstate, bintact, bond_id)
             rebuilds += 1
-        # --- forces at the new positions, then the second half kick
+        # --- forces at the new positions (their second half kick: next sweep, or below)
         contacts, nb, w2 = compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat,
                                           gravity, mtab, pi, pj, psh, nbonds, bi, bj, bstate,
                                           bintact, bwork, bparams, invI, wkind, wgeom, wmat,
@@ -395,12 +411,13 @@ def advance(n_steps, dt, gravity, pos, vel, omg, frc, trq, rollm, rad, invm, inv
         for w in range(wforce.shape[0]):
             for a in range(3):
                 wforce_sum[w, a] += wforce[w, a]
+        steps += 1
+        if info[0] != OK:
+            info[1] = step
+            break
+    if steps > 0:
         for i in range(n):
             if invm[i] == 0.0:
                 continue
             _kick(i, h, vel, omg, frc, trq, rollm, invm, invI)
-        steps += 1
-        if info[0] != OK:
-            info[1] = step
-            return steps, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh
     return steps, contacts, broken, rebuilds, nbonds, pi, pj, psh, cp, ck, csh

@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from .settings import CACHE, JIT
-from .walls import wall_contact
+from .walls import CONE, cone_beyond, wall_contact_of
 
 _MAX_CELLS = 1 << 22
 
@@ -104,7 +104,7 @@ def half_pairs(pos, rad, skin, lo, hi):
     The candidates' coordinates and radii are first copied in cell order, so that the
     three cells of a stencil row are one contiguous stretch of memory, and a candidate is
     appended without a branch (its index is always written, the count advances by the
-    test's outcome). Measured 2.4× faster than gathering each candidate's position by
+    test's outcome). Measured 2.6× faster than gathering each candidate's position by
     its particle index with a branch per test (``docs/benchmarks.md``); same result.
     """
     n = pos.shape[0]
@@ -214,9 +214,18 @@ def wall_candidates(pos, rad, skin, wkind, wgeom, wdisp, wactive):
         for k in range(nw):
             if not wactive[k]:
                 continue
-            delta, _, _, _, _, _, _ = wall_contact(wkind[k], wgeom[k], wdisp[k, 0], wdisp[k, 1],
-                                                   wdisp[k, 2], pos[i, 0], pos[i, 1],
-                                                   pos[i, 2], rad[i])
+            # a sphere more than skin + a micrometre (round-off margin) beyond the cone's
+            # bounding cylinder cannot be a candidate: the same list, without the exact
+            # distance for the many particles far from the cone
+            if wkind[k] == CONE and cone_beyond(
+                    wgeom[k, 0] + wdisp[k, 0], wgeom[k, 1] + wdisp[k, 1], wgeom[k, 2] + wdisp[k, 2],
+                    wgeom[k, 3], wgeom[k, 4], wgeom[k, 5], wgeom[k, 6] + wgeom[k, 8], wgeom[k, 7],
+                    pos[i, 0], pos[i, 1], pos[i, 2], rad[i] + skin + 1e-6):
+                continue
+            delta, _, _, _, _, _, _ = wall_contact_of(
+                wkind[k], wgeom[k, 0], wgeom[k, 1], wgeom[k, 2], wgeom[k, 3], wgeom[k, 4],
+                wgeom[k, 5], wgeom[k, 6], wgeom[k, 7], wgeom[k, 8], wdisp[k, 0], wdisp[k, 1],
+                wdisp[k, 2], pos[i, 0], pos[i, 1], pos[i, 2], rad[i])
             if delta > -skin:
                 if count == cap:
                     cap *= 2

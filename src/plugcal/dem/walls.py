@@ -45,8 +45,32 @@ def _closest_on_segment(ps, pr, as_, ar, bs, br):
 
 
 @njit(inline="always", **JIT, cache=False)
+def cone_beyond(ax, ay, az, ux, uy, uz, length, rb, x, y, z, reach):
+    """True if the point (x, y, z) is farther than ``reach`` [m] from a cone's bounding
+    cylinder: axis from the apex (ax, ay, az) along the unit vector u, ``length`` [m] from
+    the apex to the base (or the shank's top), radius ``rb`` [m].
+
+    The cone lies inside that cylinder, so such a point is farther than ``reach`` from the
+    cone itself: a test without a square root that lets the candidate search skip the exact
+    distance of :func:`wall_contact` for the particles far from the cone. (Scalars only:
+    an inlined helper that takes an array row pays numba's reference counting per call.)
+    """
+    rx = x - ax
+    ry = y - ay
+    rz = z - az
+    s = rx * ux + ry * uy + rz * uz
+    if s < -reach or s > length + reach:
+        return True
+    return rx * rx + ry * ry + rz * rz - s * s > (rb + reach) ** 2
+
+
+@njit(inline="always", **JIT, cache=False)
 def wall_contact(kind, geom, offx, offy, offz, x, y, z, r):
     """Overlap and contact geometry of a sphere with one wall primitive.
+
+    The kernels call :func:`wall_contact_of` with the geometry row's nine numbers (an
+    array row passed to an inlined helper costs two reference-count calls per contact);
+    this form takes the row.
 
     Parameters
     ----------
@@ -67,23 +91,30 @@ def wall_contact(kind, geom, offx, offy, offz, x, y, z, r):
         ``(delta, nx, ny, nz, qx, qy, qz)``: overlap [m] (≤ 0 means no contact), unit
         normal from the sphere centre towards the wall, and the nearest wall point [m].
     """
+    return wall_contact_of(kind, geom[0], geom[1], geom[2], geom[3], geom[4], geom[5], geom[6],
+                           geom[7], geom[8], offx, offy, offz, x, y, z, r)
+
+
+@njit(inline="always", **JIT, cache=False)
+def wall_contact_of(kind, g0, g1, g2, g3, g4, g5, g6, g7, g8, offx, offy, offz, x, y, z, r):
+    """:func:`wall_contact` with the geometry row as the scalars ``g0 … g8``."""
     if kind == PLANE:
-        px = geom[0] + offx
-        py = geom[1] + offy
-        pz = geom[2] + offz
-        s = (x - px) * geom[3] + (y - py) * geom[4] + (z - pz) * geom[5]
-        return (r - s, -geom[3], -geom[4], -geom[5],
-                x - s * geom[3], y - s * geom[4], z - s * geom[5])
+        px = g0 + offx
+        py = g1 + offy
+        pz = g2 + offz
+        s = (x - px) * g3 + (y - py) * g4 + (z - pz) * g5
+        return (r - s, -g3, -g4, -g5,
+                x - s * g3, y - s * g4, z - s * g5)
     # cone (+ shank)
-    ax = geom[0] + offx
-    ay = geom[1] + offy
-    az = geom[2] + offz
-    ux = geom[3]
-    uy = geom[4]
-    uz = geom[5]
-    h = geom[6]
-    rb = geom[7]
-    hs = geom[8]
+    ax = g0 + offx
+    ay = g1 + offy
+    az = g2 + offz
+    ux = g3
+    uy = g4
+    uz = g5
+    h = g6
+    rb = g7
+    hs = g8
     rx = x - ax
     ry = y - ay
     rz = z - az
