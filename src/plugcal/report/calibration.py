@@ -312,7 +312,13 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     sec.table(audit[bad], caption="Published numbers that do not agree with the paper's own data.")
 
     sec = page.section("Provenance")
-    sec.table(timings, caption="Time step and wall time per DEM job (result.json and Snakemake benchmark files).")
+    sec.table(timings, caption=(
+        "Time step and wall time per DEM job (result.json and Snakemake benchmark files). "
+        "restarts: times the stability monitor stopped the run and it was rerun from the "
+        f"start at {RESTART_DT_FACTOR:g} x dt (dt_s is the step that completed); "
+        "max_contact_stability: the largest omega*dt of any contact in the run (the monitor's "
+        "limit is options.max_contact_stability); dem_wall_s: the puncture itself, every "
+        "attempt; job_wall_s: the whole job, loading and writing included."))
     sec.table(_versions(), caption=f"Software; git commit {_git_commit()}; machine {platform.node()} ({platform.machine()}).")
     sec.pre(yaml.safe_dump(json.loads(json.dumps(cfg)), sort_keys=False))
     return page.write(out_path)
