@@ -33,6 +33,19 @@ def test_format_value():
     assert format_value(None) == "" and format_value(float("nan")) == ""
     assert format_value(1.5e-14, 4) == "1.500e-14" and format_value(7.3e6, 4) == "7.300e+06"
     assert format_value(True) == "yes" and format_value(3) == "3"
+    # 10**digits .. 1e6: whole numbers, not "6.396e+04"
+    assert format_value(63957.0, 4) == "63957" and format_value(9999.4, 4) == "9999"
+    assert format_value(12345.6, 4) == "12346" and format_value(-2.5e5, 4) == "-250000"
+
+
+def test_table_keeps_integer_columns_beside_floats():
+    page = Page("t")
+    frame = pd.DataFrame({"block_seed": [20230618, 20230619], "max_force_n": [4.95912, 4.4812],
+                          "bonds": [18419.0, np.nan]})
+    page.section("s").table(frame, formats={"bonds": ".0f"})
+    html = page.render()
+    assert "20230618" in html and "2.023e+07" not in html
+    assert "4.959" in html and "18419" in html
 
 
 def test_figures_return_png(paper):

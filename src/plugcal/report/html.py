@@ -32,7 +32,10 @@ NOTE_KINDS = ("info", "warning", "error", "ok")
 
 def format_value(value: Any, digits: int = 4, sci_below: float = 1e-3, sci_above: float = 1e6) -> str:
     """Format one cell: floats to ``digits`` significant digits, E-notation for tiny/huge
-    magnitudes, empty string for None/NaN, booleans as yes/no."""
+    magnitudes, empty string for None/NaN, booleans as yes/no.
+
+    Between ``10**digits`` and ``sci_above`` a float is rounded to a whole number
+    (63957.0 bonds -> "63957"): ``g`` formatting would switch to E-notation there."""
     if value is None:
         return ""
     if isinstance(value, (bool, np.bool_)):
@@ -47,6 +50,8 @@ def format_value(value: Any, digits: int = 4, sci_below: float = 1e-3, sci_above
             return "inf" if v > 0 else "-inf"
         if v != 0 and (abs(v) < sci_below or abs(v) >= sci_above):
             return f"{v:.{max(digits - 1, 0)}e}"
+        if abs(v) >= 10 ** digits:
+            return f"{v:.0f}"
         return f"{v:.{digits}g}" if abs(v) >= 1 else f"{v:.{digits}f}".rstrip("0").rstrip(".") or "0"
     return str(value)
 
@@ -112,10 +117,11 @@ class Section:
         formats = formats or {}
         shown = frame if max_rows is None else frame.head(max_rows)
         rows = []
-        for _, r in shown.iterrows():
+        # row tuples keep each column's dtype (iterrows casts a row of ints and floats to
+        # float, and a seed of 20230618 became "2.023e+07")
+        for r in shown.itertuples(index=False, name=None):
             cells = []
-            for col in frame.columns:
-                v = r[col]
+            for col, v in zip(frame.columns, r):
                 if col in formats and isinstance(v, (float, int, np.floating, np.integer)) and not (isinstance(v, float) and math.isnan(v)):
                     cells.append(format(v, formats[col]))
                 else:
