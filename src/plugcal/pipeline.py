@@ -19,7 +19,7 @@ import pandas as pd
 import yaml
 
 from .errors import PlugcalError
-from .io import atomic_write_csv, atomic_write_json, atomic_write_text, read_json
+from .io import atomic_write_bytes, atomic_write_csv, atomic_write_json, atomic_write_text, read_json
 
 RESPONSE = "max_force_n"
 
@@ -164,9 +164,9 @@ def analyze_screening_stage(cfg, responses_csv, out_json, pareto_png):
                           levels=levels)
     atomic_write_json(out_json, res.to_dict())
     coef = res.coefficients[res.coefficients["Term"] != "Constant"]
-    Path(pareto_png).write_bytes(pareto_chart(list(coef["Term"]), list(coef["T-Value"]),
-                                              res.t_critical, res.alpha,
-                                              title="Standardised effects (screening)"))
+    atomic_write_bytes(pareto_png, pareto_chart(list(coef["Term"]), list(coef["T-Value"]),
+                                                res.t_critical, res.alpha,
+                                                title="Standardised effects (screening)"))
 
 
 # ---------------------------------------------------------------- ascent
@@ -356,8 +356,8 @@ def optimise_stage(cfg, best_json, responses_csv, out_json, contour_png):
     res = optimize_to_target(model, float(cfg["target_force"]), n_starts=int(opt["starts"]),
                              seed=int(cfg["seed"]), rule=opt["rule"])
     atomic_write_json(out_json, res.to_dict())
-    Path(contour_png).write_bytes(level_set_contours(model, float(cfg["target_force"]),
-                                                     chosen_coded=[res.chosen["coded"][f] for f in model.factors]))
+    atomic_write_bytes(contour_png, level_set_contours(model, float(cfg["target_force"]),
+                                                       chosen_coded=[res.chosen["coded"][f] for f in model.factors]))
 
 
 # ---------------------------------------------------------------- verification

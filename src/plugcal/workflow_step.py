@@ -12,6 +12,7 @@ import traceback
 from pathlib import Path
 
 from .errors import PlugcalError
+from .io import atomic_write_text
 
 
 @contextlib.contextmanager
@@ -43,8 +44,7 @@ def compile_kernels(smk):
 
         seconds = warm_up()
         say(f"kernels ready in {seconds:.1f} s")
-        Path(smk.output[0]).parent.mkdir(parents=True, exist_ok=True)
-        Path(smk.output[0]).write_text(f"compiled in {seconds:.1f} s\n")
+        atomic_write_text(smk.output[0], f"compiled in {seconds:.1f} s\n")
 
 
 def generate_block(smk):

@@ -58,3 +58,41 @@ def test_figures_return_png(paper):
     pngs.append(figures.verification_chart([4.6, 4.7, 4.8], 4.633, physical_sd=0.2))
     pngs.append(figures.response_surfaces(m, n=9, kind="surface")[0][1])
     assert len(pngs) == 7 and all(p[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+
+
+def test_report_surfaces_are_drawn_in_display_units(monkeypatch):
+    """The calibration report's surfaces: X1 from 1.1 to 1.5 mm and X2 in 10^6 N/m^3 on
+    the axes, not SI values scaled the wrong way (1.1e-6 "mm" was printed once)."""
+    from plugcal.doe.coding import FactorLevels
+    from plugcal.report.calibration import surface_axes
+    from plugcal.stats.quadratic import fit_quadratic
+
+    levels = FactorLevels(names=("X1", "X2"), low=(1.1e-3, 2.0e6), high=(1.5e-3, 7.0e6))
+    coded = np.array([[a, b] for a in (-1, 0, 1) for b in (-1, 0, 1)], dtype=float)
+    natural = levels.to_natural(coded)
+    data = pd.DataFrame({"X1": natural[:, 0], "X2": natural[:, 1],
+                         "F": 2 + coded[:, 0] + 0.5 * coded[:, 1] + 0.2 * coded[:, 0] ** 2})
+    model = fit_quadratic(data, ["X1", "X2"], "F", levels=levels)
+    drawn = []
+    monkeypatch.setattr(figures, "_png", lambda fig: drawn.append(fig.axes[0]) or b"")
+    scale, units = surface_axes(["X1", "X2"])
+    figures.response_surfaces(model, display_scale=scale, units=units, n=5)
+    (ax,) = drawn
+    assert np.allclose(ax.get_xlim(), (1.1, 1.5)) and np.allclose(ax.get_ylim(), (2.0, 7.0))
+    assert ax.get_xlabel() == "X1 [mm]" and ax.get_ylabel() == "X2 [x10^6 N/m^3]"
+
+
+
+def test_level_set_slices_through_the_chosen_point_without_a_twin(paper, monkeypatch):
+    from plugcal.stats.quadratic import fit_quadratic
+
+    m = fit_quadratic(paper.bbd_runs(), ["X2", "X3", "X6"], "F", levels=paper.bbd_levels(), data_units="coded")
+    drawn = []
+    monkeypatch.setattr(figures, "_png", lambda fig: drawn.append(fig) or b"")
+    figures.level_set_contours(m, 4.633, [0.2, -0.1, -0.01], n=11)
+    figures.level_set_contours(m, 4.633, [0.2, -0.1, 0.5], [0.0, 0.0, 0.55], n=11)
+    titles = [[ax.get_title() for ax in fig.axes if ax.get_title()] for fig in drawn]
+    assert titles[0] == ["X6 = -1.00", "X6 = -0.01", "X6 = +1.00"]
+    assert titles[1] == ["X6 = -1.00", "X6 = +0.00", "X6 = +0.50", "X6 = +0.55", "X6 = +1.00"]
+    assert "x reference" not in drawn[0]._suptitle.get_text()
+    assert "x reference" in drawn[1]._suptitle.get_text()

@@ -23,6 +23,12 @@ DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N
 PAPER_OPTIMUM = {"X2": 7.3e6, "X3": 6.775e6, "X6": 1.813e-3}
 
 
+def surface_axes(names) -> tuple[dict, dict]:
+    """``(display_scale, units)`` for :func:`figures.response_surfaces`, which *divides*
+    SI values by its scale (the paper table's convention), while ``DISPLAY`` multiplies."""
+    return {k: 1.0 / DISPLAY[k][0] for k in names}, {k: DISPLAY[k][1] for k in names}
+
+
 def _display(frame: pd.DataFrame, names) -> pd.DataFrame:
     """Copy with factor columns converted to display units, the unit in the column name."""
     out = frame.copy()
@@ -269,8 +275,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
         sec.note(" ".join(model["notes"]))
     lvl = FactorLevels.from_dict(lv)
     fit = fit_quadratic(bbd, list(lv["names"]), "max_force_n", levels=lvl)
-    for label, png in figures.response_surfaces(fit, display_scale={k: DISPLAY[k][0] for k in lv["names"]},
-                                                units={k: DISPLAY[k][1] for k in lv["names"]}, kind="surface"):
+    scale, units = surface_axes(lv["names"])
+    for label, png in figures.response_surfaces(fit, display_scale=scale, units=units, kind="surface"):
         sec.figure(png, caption=f"Response surface {label} (Fig. 4 analogue).", width="32%")
 
     # ---------------------------------------------------------------- optimum

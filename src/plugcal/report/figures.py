@@ -125,12 +125,14 @@ def level_set_contours(model, target: float, chosen_coded: Sequence[float] | Non
     if k == 2:
         slices = [None]
     else:
-        # slices of the third factor at -1, 0, +1 and exactly through the marked points
-        cand = [-1.0, 0.0, 1.0] + [float(p[2]) for p in (chosen_coded, reference_coded) if p is not None]
+        # slices of the third factor exactly through the marked points, and at -1, 0, +1
+        # where no marked slice is near (-0.01 beside 0.00 would be the same picture twice)
         slices = []
-        for v in sorted(cand):
+        for v in [float(p[2]) for p in (chosen_coded, reference_coded) if p is not None]:
             if not any(abs(v - w) < 1e-3 for w in slices):
                 slices.append(v)
+        slices += [v for v in (-1.0, 0.0, 1.0) if not any(abs(v - w) < 0.1 for w in slices)]
+        slices.sort()
     others_at_centre = k > 3
     fig, axes = plt.subplots(1, len(slices), figsize=(3.4 * len(slices) + 1.0, 3.6), squeeze=False,
                              sharey=True, constrained_layout=True)
@@ -151,7 +153,8 @@ def level_set_contours(model, target: float, chosen_coded: Sequence[float] | Non
             ax.set_ylabel(f"{model.factors[1]} (coded)")
         ax.set_title(f"{model.factors[2]} = {s:+.2f}" if s is not None else "", fontsize=9)
     fig.colorbar(cs, ax=axes[0].tolist(), label=model.response, shrink=0.8)
-    fig.suptitle(f"Level set {model.response} = {target:g} (red); * chosen, x reference"
+    marks = [m for m, p in (("* chosen", chosen_coded), ("x reference", reference_coded)) if p is not None]
+    fig.suptitle(f"Level set {model.response} = {target:g} (red)" + "".join(f"; {m}" for m in marks)
                  + ("; further factors at the centre" if others_at_centre else ""), fontsize=10)
     return _png(fig)
 
