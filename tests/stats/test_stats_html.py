@@ -2,6 +2,7 @@
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from plugcal.report import figures
 from plugcal.report.html import Page, comparison_frame, format_value
@@ -96,3 +97,24 @@ def test_level_set_slices_through_the_chosen_point_without_a_twin(paper, monkeyp
     assert titles[1] == ["X6 = -1.00", "X6 = +0.00", "X6 = +0.50", "X6 = +0.55", "X6 = +1.00"]
     assert "x reference" not in drawn[0]._suptitle.get_text()
     assert "x reference" in drawn[1]._suptitle.get_text()
+
+
+def test_paper_tables_are_shown_in_the_units_of_ours(paper):
+    from plugcal.report.calibration import _paper_display
+
+    t5 = _paper_display(paper.table5)
+    assert list(t5["X2 [x10^6 N/m^3]"]) == pytest.approx([0.9, 2.5, 4.1, 5.7, 7.3, 8.9])
+    assert list(t5["X6 [mm]"]) == pytest.approx([1.1, 1.3, 1.5, 1.7, 1.9, 2.1])
+    t6 = _paper_display(paper.table6).set_index("coded_level")
+    assert t6.loc[0, "X3 [x10^6 N/m^3]"] == pytest.approx(7.3) and t6.loc[1, "X6 [mm]"] == pytest.approx(2.1)
+
+
+def test_ranked_solutions_in_display_units():
+    from plugcal.report.calibration import solutions_table
+
+    raw = pd.DataFrame({"Number": [1], "X1": [-0.15], "X5": [0.2], "X1_natural": [1.33e-3],
+                        "X5_natural": [2330.0], "predicted": [4.633]})
+    t = solutions_table(raw, ["X1", "X5"])
+    assert list(t.columns) == ["Number", "X1 (coded)", "X5 (coded)", "X1 [mm]", "X5 [Pa]", "predicted"]
+    assert t["X1 [mm]"].iloc[0] == pytest.approx(1.33) and t["X5 [Pa]"].iloc[0] == 2330.0
+    assert raw["X1_natural"].iloc[0] == 1.33e-3          # the input is not modified

@@ -40,6 +40,26 @@ def _display(frame: pd.DataFrame, names) -> pd.DataFrame:
     return out
 
 
+def solutions_table(solutions: pd.DataFrame, factors) -> pd.DataFrame:
+    """The optimiser's ranked solutions for the report: factor columns ``X1`` as ``X1
+    (coded)``, ``X1_natural`` (SI) as ``X1 [mm]`` in display units, in place."""
+    out = solutions.copy()
+    for f in factors:
+        scale, unit = DISPLAY.get(f, (1.0, ""))
+        if f"{f}_natural" in out:
+            out[f"{f}_natural"] = out[f"{f}_natural"] * scale
+        out = out.rename(columns={f: f"{f} (coded)", f"{f}_natural": f"{f} [{unit}]"})
+    return out
+
+
+def _paper_display(frame: pd.DataFrame) -> pd.DataFrame:
+    """A paper table (SI factor columns such as ``x6_bond_radius_m``) in the units of ours."""
+    from ..stats.paper import COLUMNS
+
+    renamed = frame.rename(columns={v: k for k, v in COLUMNS.items()})
+    return _display(renamed, [k for k in COLUMNS if k in renamed])
+
+
 def _png_curves(run_dirs, title) -> bytes:
     import matplotlib
 
@@ -245,7 +265,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     asc["relative_error_percent"] = 100 * (asc["max_force_n"] - target).abs() / target
     sec.table(_display(asc[["run"] + names + ["max_force_n", "relative_error_percent"]], names),
               caption=f"Ours: path on {', '.join(best['moving'])}; best step {best['best']['step'] if 'step' in best['best'] else best['best']}.")
-    sec.table(paper.table5, caption="Paper Table 5 (SI units).")
+    sec.table(_paper_display(paper.table5), caption="Paper Table 5.")
     sec.figure(figures.ascent_path_chart(list(asc["run"]), list(asc["relative_error_percent"]),
                                          best=best["best"].get("step"), responses=list(asc["max_force_n"]),
                                          target=target, response_label="max force [N]"),
@@ -257,10 +277,12 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- Table 6/7
     sec = page.section("Tables 6 and 7: Box–Behnken levels, design and responses")
     lv = best["bbd"]["levels"]
-    t6 = pd.DataFrame({"factor": lv["names"], "low (-1)": lv["low"], "high (+1)": lv["high"]})
+    scale = np.array([DISPLAY[n][0] for n in lv["names"]])
+    t6 = pd.DataFrame({"factor": lv["names"], "unit": [DISPLAY[n][1] for n in lv["names"]],
+                       "low (-1)": np.asarray(lv["low"]) * scale, "high (+1)": np.asarray(lv["high"]) * scale})
     t6["centre (0)"] = 0.5 * (t6["low (-1)"] + t6["high (+1)"])
-    sec.table(t6, caption=f"Ours (SI units); {best['bbd'].get('note', '')}")
-    sec.table(paper.table6, caption="Paper Table 6 (SI units).")
+    sec.table(t6, caption=f"Ours; {best['bbd'].get('note', '')}")
+    sec.table(_paper_display(paper.table6), caption="Paper Table 6.")
     bbd = pd.read_csv(inputs["bbd"])
     sec.table(_display(bbd, names), caption="Ours: Box–Behnken runs.")
     sec.table(paper.table7, caption="Paper Table 7.")
@@ -288,8 +310,10 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
 
     sec.table(pd.DataFrame([{"factor": k, "coded": opt["chosen"]["coded"][k], "natural (SI)": v,
                              "natural": shown(k, v)} for k, v in chosen.items()]),
+              formats={"natural (SI)": ".6g"},
               caption=f"Chosen by rule '{opt['chosen']['rule']}': predicted {opt['chosen']['predicted']:.4f} N, D = {opt['chosen']['desirability']:.3f}.")
-    sec.table(pd.DataFrame(opt["solutions"]).head(10), caption="Ranked solutions (multi-start Nelder–Mead, deduplicated).")
+    sec.table(solutions_table(pd.DataFrame(opt["solutions"]).head(10), list(chosen)),
+              caption="Ranked solutions (multi-start Nelder–Mead, deduplicated).")
     sec.figure(Path(inputs["level_set"]).read_bytes(), caption="The level set ŷ = target in coded units: every point on it is a D = 1 solution.", width="70%")
     if opt.get("notes"):
         sec.note(" ".join(opt["notes"]))
