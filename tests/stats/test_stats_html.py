@@ -83,7 +83,6 @@ def test_report_surfaces_are_drawn_in_display_units(monkeypatch):
     assert ax.get_xlabel() == "X1 [mm]" and ax.get_ylabel() == "X2 [x10^6 N/m^3]"
 
 
-
 def test_level_set_slices_through_the_chosen_point_without_a_twin(paper, monkeypatch):
     from plugcal.stats.quadratic import fit_quadratic
 

@@ -16,6 +16,7 @@ import yaml
 from ..io import read_json
 from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
 from ..specimen.setup import puncture_spec_from_config
+from ..stats.paper import COLUMNS
 from .html import Page
 
 DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N/m^3"),
@@ -42,7 +43,7 @@ def _display(frame: pd.DataFrame, names) -> pd.DataFrame:
 
 def solutions_table(solutions: pd.DataFrame, factors) -> pd.DataFrame:
     """The optimiser's ranked solutions for the report: factor columns ``X1`` as ``X1
-    (coded)``, ``X1_natural`` (SI) as ``X1 [mm]`` in display units, in place."""
+    (coded)``, ``X1_natural`` (SI) as ``X1 [mm]`` in display units, each where it was."""
     out = solutions.copy()
     for f in factors:
         scale, unit = DISPLAY.get(f, (1.0, ""))
@@ -54,8 +55,6 @@ def solutions_table(solutions: pd.DataFrame, factors) -> pd.DataFrame:
 
 def _paper_display(frame: pd.DataFrame) -> pd.DataFrame:
     """A paper table (SI factor columns such as ``x6_bond_radius_m``) in the units of ours."""
-    from ..stats.paper import COLUMNS
-
     renamed = frame.rename(columns={v: k for k, v in COLUMNS.items()})
     return _display(renamed, [k for k in COLUMNS if k in renamed])
 
@@ -226,8 +225,6 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- Table 3
     sec = page.section("Table 3: two-level factorial design and responses")
     scr = pd.read_csv(inputs["screening"])
-    from ..stats.paper import COLUMNS
-
     t3 = paper.table3.rename(columns={v: k for k, v in COLUMNS.items()})
     # match design points by value, rounded (floating-point SI values never compare exactly)
     key = [f"_{n}" for n in names]
