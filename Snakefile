@@ -43,6 +43,11 @@ rule verify:
         "results/verify/ttest.json",
 
 
+rule paper_optimum:
+    input:
+        "results/paper_optimum/runs/001",
+
+
 rule report:
     input:
         "reports/calibration_report.html",

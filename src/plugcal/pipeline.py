@@ -22,6 +22,8 @@ from .errors import PlugcalError
 from .io import atomic_write_bytes, atomic_write_csv, atomic_write_json, atomic_write_text, read_json
 
 RESPONSE = "max_force_n"
+#: the one DEM run at the paper's own calibrated parameters, for the comparison
+PAPER_OPTIMUM_STAGE = "paper_optimum"
 
 
 # ---------------------------------------------------------------- config helpers
@@ -55,6 +57,8 @@ def n_runs(cfg, stage: str) -> int:
         return 2 * k * (k - 1) + int(cfg["bbd"]["center_points"])
     if stage == "verify":
         return int(cfg["verify"]["replicates"])
+    if stage == PAPER_OPTIMUM_STAGE:
+        return 1
     raise PlugcalError(f"unknown stage {stage!r}")
 
 
@@ -86,6 +90,34 @@ def _finish_design(design: pd.DataFrame, cfg, out_csv, points_dir):
 def screening_design(cfg, out_csv):
     """Write the screening design table (see :func:`screening_table`)."""
     atomic_write_csv(out_csv, screening_table(cfg))
+
+
+def paper_optimum_point(cfg) -> dict:
+    """The paper's calibrated parameter set as bond parameters (SI, by parameter key).
+
+    Its Design-Expert optimum (X2, X3, X6; ``config/paper/published.yaml``) with the other
+    factors at the mid-level of its Table 2, as the paper's verification ran them: the
+    paper's values, whatever factor ranges the config sets.
+
+    Raises
+    ------
+    PlugcalError
+        If the config's factors are not the paper's X1–X6.
+    """
+    from .stats.paper import load_paper_tables
+
+    paper = load_paper_tables()
+    table2 = paper.table2.set_index("factor")
+    optimum = paper.published["optimum"]
+    point = {}
+    for f in factor_table(cfg):
+        name = f["name"]
+        if name not in table2.index:
+            raise PlugcalError(f"factor {name!r} is not one of the paper's (Table 2: "
+                               f"{', '.join(table2.index)}): no paper optimum to run")
+        row = table2.loc[name]
+        point[f["key"]] = float(optimum[name]) if name in optimum else 0.5 * float(row["low_si"] + row["high_si"])
+    return point
 
 
 def point_of(design: pd.DataFrame, cfg, run: int) -> dict:
@@ -274,19 +306,23 @@ def dem_job_priority(cfg, stage: str, run: int, point: dict | None = None) -> fl
       priorities: the two ends of the path first, then inwards. Along a straight path the
       cost changes monotonically with X1 and X6, so its heaviest step is at one end (in
       both paper-scale runs, step 1 took 200 s, the others 28–115 s);
-    * Box–Behnken and verification: 1 (their runs cost about the same).
+    * Box–Behnken and verification: 1 (their runs cost about the same);
+    * the run at the paper's optimum, which nothing downstream waits for but the report:
+      0.5, so that it takes a core the calibration's stages leave idle.
 
     Parameters
     ----------
     cfg : dict
         The workflow config.
     stage : str
-        ``screening``, ``ascent``, ``bbd`` or ``verify``.
+        ``screening``, ``ascent``, ``bbd``, ``verify`` or ``paper_optimum``.
     run : int
         Run number (1-based).
     point : dict, optional
         A screening run's bond parameters (SI, as :func:`point_of`).
     """
+    if stage == PAPER_OPTIMUM_STAGE:
+        return 0.5
     if stage == "screening":
         return 1.0 + (point["contact_radius"] / 1e-3) ** 3 * point["bond_radius"] / 1e-3
     if stage == "ascent":

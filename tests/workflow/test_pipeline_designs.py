@@ -94,3 +94,21 @@ def test_job_priorities_start_the_base_specimen_then_the_heavy_runs():
     x6 = design.set_index("run").loc[heavy_first, "X6"].to_numpy()
     assert (np.diff(x1) <= 0).all()                       # all X1 = 2.0 mm runs first
     assert (np.diff(x6[:8]) <= 0).all() and x6[0] > x6[7]  # among them, R_B = 2.0 mm first
+
+
+def test_the_paper_optimum_point_is_the_papers_set_whatever_the_ranges():
+    # the paper's Design-Expert optimum X2, X3, X6, the others at the mid-level of its
+    # Table 2 (1.2-2.0 mm, 2200-3000 Pa), also when the config's ranges differ
+    cfg = json.loads(json.dumps(CONFIG))
+    cfg["factors"][0] = {**cfg["factors"][0], "low": 1.0e-3, "high": 1.4e-3}
+    point = pipeline.paper_optimum_point(cfg)
+    assert point == pytest.approx({"contact_radius": 1.6e-3, "normal_stiffness": 7.3e6,
+                                   "tangential_stiffness": 6.775e6, "critical_normal_stress": 2600.0,
+                                   "critical_tangential_stress": 2600.0, "bond_radius": 1.813e-3})
+    assert pipeline.n_runs(cfg, pipeline.PAPER_OPTIMUM_STAGE) == 1
+    assert pipeline.block_seed(cfg, pipeline.PAPER_OPTIMUM_STAGE, 1) == cfg["seed"]
+    # between the DEM jobs of the calibration (>= 1) and the idle specimens (0)
+    assert 0 < pipeline.dem_job_priority(cfg, pipeline.PAPER_OPTIMUM_STAGE, 1) < 1
+    cfg["factors"][0] = {**cfg["factors"][0], "name": "R"}
+    with pytest.raises(PlugcalError, match="not one of the paper's"):
+        pipeline.paper_optimum_point(cfg)

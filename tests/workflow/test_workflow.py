@@ -60,7 +60,8 @@ def test_report_has_every_section(finished):
     html = (finished / "reports" / "calibration_report.html").read_text()
     for heading in ("Calibrated parameters", "Assumptions the paper left open", "Specimen",
                     "Table 3", "Table 4", "Table 5", "Tables 6 and 7", "Table 8",
-                    "Optimisation to the target force", "Verification", "Paper replay audit",
+                    "Optimisation to the target force", "Verification",
+                    "Our DEM at the paper&#39;s optimum", "Paper replay audit",
                     "Provenance"):
         assert heading in html, heading
     assert html.count("data:image/png;base64,") >= 8      # figures are inlined

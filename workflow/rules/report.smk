@@ -46,6 +46,7 @@ rule render_report:
         runs=lambda wildcards: [
             f"results/{stage}/runs/{run}" for stage in STAGES for run in runs_of(stage)
         ],
+        paper_optimum=f"results/{pipeline.PAPER_OPTIMUM_STAGE}/runs/001",
     output:
         report("reports/calibration_report.html", caption="../report/workflow.rst", category="Report"),
     log:

@@ -21,7 +21,6 @@ from .html import Page
 
 DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N/m^3"),
            "X4": (1.0, "Pa"), "X5": (1.0, "Pa"), "X6": (1e3, "mm")}
-PAPER_OPTIMUM = {"X2": 7.3e6, "X3": 6.775e6, "X6": 1.813e-3}
 
 
 def surface_axes(names) -> tuple[dict, dict]:
@@ -147,6 +146,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
     from ..doe.coding import FactorLevels
     from ..stats.paper import load_paper_tables
+    from ..pipeline import paper_optimum_point
     from ..stats.quadratic import fit_quadratic
     from . import figures
 
@@ -172,15 +172,16 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- summary
     sec = page.section("Calibrated parameters")
     base = {f["name"]: 0.5 * (f["low"] + f["high"]) for f in cfg["factors"]}
+    paper_point = paper_optimum_point(cfg)
     rows = []
     for f in cfg["factors"]:
         n = f["name"]
         s, u = DISPLAY.get(n, (1.0, f["unit"]))
         ours = chosen.get(n, base[n])
-        pp = PAPER_OPTIMUM.get(n, 0.5 * (f["low"] + f["high"]) if n not in PAPER_OPTIMUM else None)
         rows.append({"factor": n, "parameter": f["key"], "unit": u, "ours": ours * s,
-                     "paper": pp * s, "source (ours)": "optimum" if n in chosen else "mid-level"})
-    sec.table(pd.DataFrame(rows), caption="Ours beside the paper's optimum (X2 = 7.3e6, X3 = 6.775e6 N/m^3, X6 = 1.813 mm; others at mid-level).")
+                     "paper": paper_point[f["key"]] * s,
+                     "source (ours)": "optimum" if n in chosen else "mid-level"})
+    sec.table(pd.DataFrame(rows), caption="Ours beside the paper's optimum (its X2, X3, X6; the other factors at the mid-level of its Table 2).")
 
     # ---------------------------------------------------------------- assumptions
     sec = page.section("Assumptions the paper left open")
@@ -327,6 +328,23 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     sec.figure(figures.verification_chart(list(ver["max_force_n"]), target), caption="Simulated replicates beside the measured mean.", width="50%")
     verify_runs = [d for d in runs if "/verify/" in str(d)]
     sec.figure(_png_curves(verify_runs, "Verification runs"), caption="Force–displacement curves at the optimum.")
+
+    # ---------------------------------------------------------------- the paper's optimum
+    sec = page.section("Our DEM at the paper's optimum")
+    po = read_json(Path(inputs["paper_optimum"]) / "result.json")
+    published = paper.published
+    sec.table(pd.DataFrame([{
+        "max_force_n": po["max_force_n"], "max_force_unsmoothed_n": po["max_force_unsmoothed_n"],
+        "max_force_sampled_10hz_n": po["max_force_sampled_10hz_n"],
+        "ratio to the measured 4.633 N": po["max_force_n"] / target,
+        "paper's EDEM at it [N]": published["verification"]["mean_n"],
+        "bonds_formed": po["bonds_formed"], "bonds_broken": po["bonds_broken"], "block_seed": po["block_seed"],
+        "dt_s": po["dt_s"]}]),
+        caption="The paper's calibrated set (table 'Calibrated parameters', column 'paper') punctured once on "
+                "the base specimen: what our model makes of it, beside the paper's own EDEM mean of three "
+                "runs. Not an input to the calibration.")
+    sec.figure(_png_curves([inputs["paper_optimum"]], "At the paper's optimum"),
+               caption="Force–displacement curve at the paper's optimum.", width="60%")
 
     # ---------------------------------------------------------------- replay + provenance
     sec = page.section("Paper replay audit")
