@@ -44,6 +44,7 @@ publish:
 	cp results/screening/anova.json results/ascent/path.json results/ascent/best.json \
 	  results/bbd/model.json results/optimum/optimum.json results/verify/ttest.json $(PUBLISH)/
 	cp results/blocks/*.json $(PUBLISH)/
+	cp results/paper_optimum/runs/001/result.json $(PUBLISH)/paper_optimum.json
 	{ echo "commit: $$(git rev-parse HEAD)"; echo "engine sources (DEM jobs): $$(ls results/.kernels | sed 's/\.ok$$//')"; echo "config: $(CONFIG)"; echo "machine: $$(uname -srm), $$(nproc) cores, $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"; \
 	  echo "date: $$(date -u +%Y-%m-%dT%H:%M:%SZ)"; } > $(PUBLISH)/PROVENANCE.txt
 
