@@ -92,21 +92,29 @@ def screening_design(cfg, out_csv):
     atomic_write_csv(out_csv, screening_table(cfg))
 
 
-def paper_optimum_point(cfg) -> dict:
+def paper_optimum_point(cfg, paper=None) -> dict:
     """The paper's calibrated parameter set as bond parameters (SI, by parameter key).
 
     Its Design-Expert optimum (X2, X3, X6; ``config/paper/published.yaml``) with the other
     factors at the mid-level of its Table 2, as the paper's verification ran them: the
     paper's values, whatever factor ranges the config sets.
 
+    Parameters
+    ----------
+    cfg : dict
+        The workflow config (its factor names and parameter keys).
+    paper : PaperTables, optional
+        The paper's tables, if the caller has loaded them already.
+
     Raises
     ------
     PlugcalError
         If the config's factors are not the paper's X1–X6.
     """
-    from .stats.paper import load_paper_tables
+    if paper is None:
+        from .stats.paper import load_paper_tables
 
-    paper = load_paper_tables()
+        paper = load_paper_tables()
     table2 = paper.table2.set_index("factor")
     optimum = paper.published["optimum"]
     point = {}

@@ -172,7 +172,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- summary
     sec = page.section("Calibrated parameters")
     base = {f["name"]: 0.5 * (f["low"] + f["high"]) for f in cfg["factors"]}
-    paper_point = paper_optimum_point(cfg)
+    paper_point = paper_optimum_point(cfg, paper)
     rows = []
     for f in cfg["factors"]:
         n = f["name"]
@@ -332,12 +332,11 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- the paper's optimum
     sec = page.section("Our DEM at the paper's optimum")
     po = read_json(Path(inputs["paper_optimum"]) / "result.json")
-    published = paper.published
     sec.table(pd.DataFrame([{
         "max_force_n": po["max_force_n"], "max_force_unsmoothed_n": po["max_force_unsmoothed_n"],
         "max_force_sampled_10hz_n": po["max_force_sampled_10hz_n"],
         "ratio to the measured 4.633 N": po["max_force_n"] / target,
-        "paper's EDEM at it [N]": published["verification"]["mean_n"],
+        "paper's EDEM at it [N]": paper.published["verification"]["mean_n"],
         "bonds_formed": po["bonds_formed"], "bonds_broken": po["bonds_broken"], "block_seed": po["block_seed"],
         "dt_s": po["dt_s"]}]),
         caption="The paper's calibrated set (table 'Calibrated parameters', column 'paper') punctured once on "
