@@ -23,10 +23,16 @@ DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N
            "X4": (1.0, "Pa"), "X5": (1.0, "Pa"), "X6": (1e3, "mm")}
 
 
+def display_unit(name, default_unit="") -> tuple[float, str]:
+    """``(multiplier from SI, unit)`` a factor is shown in; factors ``DISPLAY`` does not
+    know are shown as they are, in ``default_unit``."""
+    return DISPLAY.get(name, (1.0, default_unit))
+
+
 def surface_axes(names) -> tuple[dict, dict]:
     """``(display_scale, units)`` for :func:`figures.response_surfaces`, which *divides*
     SI values by its scale (the paper table's convention), while ``DISPLAY`` multiplies."""
-    return {k: 1.0 / DISPLAY[k][0] for k in names}, {k: DISPLAY[k][1] for k in names}
+    return {k: 1.0 / display_unit(k)[0] for k in names}, {k: display_unit(k)[1] for k in names}
 
 
 def _display(frame: pd.DataFrame, names) -> pd.DataFrame:
@@ -34,7 +40,7 @@ def _display(frame: pd.DataFrame, names) -> pd.DataFrame:
     out = frame.copy()
     for n in names:
         if n in out:
-            s, u = DISPLAY.get(n, (1.0, ""))
+            s, u = display_unit(n)
             out = out.rename(columns={n: f"{n} [{u}]"})
             out[f"{n} [{u}]"] = out[f"{n} [{u}]"] * s
     return out
@@ -45,7 +51,7 @@ def solutions_table(solutions: pd.DataFrame, factors) -> pd.DataFrame:
     (coded)``, ``X1_natural`` (SI) as ``X1 [mm]`` in display units, each where it was."""
     out = solutions.copy()
     for f in factors:
-        scale, unit = DISPLAY.get(f, (1.0, ""))
+        scale, unit = display_unit(f)
         if f"{f}_natural" in out:
             out[f"{f}_natural"] = out[f"{f}_natural"] * scale
         out = out.rename(columns={f: f"{f} (coded)", f"{f}_natural": f"{f} [{unit}]"})
@@ -176,7 +182,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     rows = []
     for f in cfg["factors"]:
         n = f["name"]
-        s, u = DISPLAY.get(n, (1.0, f["unit"]))
+        s, u = display_unit(n, f["unit"])
         ours = chosen.get(n, base[n])
         rows.append({"factor": n, "parameter": f["key"], "unit": u, "ours": ours * s,
                      "paper": paper_point[f["key"]] * s,
@@ -275,8 +281,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- Table 6/7
     sec = page.section("Tables 6 and 7: Box–Behnken levels, design and responses")
     lv = best["bbd"]["levels"]
-    scale = np.array([DISPLAY[n][0] for n in lv["names"]])
-    t6 = pd.DataFrame({"factor": lv["names"], "unit": [DISPLAY[n][1] for n in lv["names"]],
+    scale = np.array([display_unit(n)[0] for n in lv["names"]])
+    t6 = pd.DataFrame({"factor": lv["names"], "unit": [display_unit(n)[1] for n in lv["names"]],
                        "low (-1)": np.asarray(lv["low"]) * scale, "high (+1)": np.asarray(lv["high"]) * scale})
     t6["centre (0)"] = 0.5 * (t6["low (-1)"] + t6["high (+1)"])
     sec.table(t6, caption=f"Ours; {best['bbd'].get('note', '')}")
@@ -303,7 +309,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     sec = page.section("Optimisation to the target force")
 
     def shown(k, v):
-        scale, unit = DISPLAY.get(k, (1.0, ""))
+        scale, unit = display_unit(k)
         return f"{v * scale:.4g} {unit}"
 
     sec.table(pd.DataFrame([{"factor": k, "coded": opt["chosen"]["coded"][k], "natural (SI)": v,
