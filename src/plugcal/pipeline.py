@@ -20,6 +20,8 @@ import yaml
 
 from .errors import PlugcalError
 from .io import atomic_write_bytes, atomic_write_csv, atomic_write_json, atomic_write_text, read_json
+# the paper's calibrated set: with the paper's tables (the report needs it too, and sits below)
+from .stats.paper import paper_optimum_point  # noqa: F401
 
 RESPONSE = "max_force_n"
 #: the one DEM run at the paper's own calibrated parameters, for the comparison
@@ -90,42 +92,6 @@ def _finish_design(design: pd.DataFrame, cfg, out_csv, points_dir):
 def screening_design(cfg, out_csv):
     """Write the screening design table (see :func:`screening_table`)."""
     atomic_write_csv(out_csv, screening_table(cfg))
-
-
-def paper_optimum_point(cfg, paper=None) -> dict:
-    """The paper's calibrated parameter set as bond parameters (SI, by parameter key).
-
-    Its Design-Expert optimum (X2, X3, X6; ``config/paper/published.yaml``) with the other
-    factors at the mid-level of its Table 2, as the paper's verification ran them: the
-    paper's values, whatever factor ranges the config sets.
-
-    Parameters
-    ----------
-    cfg : dict
-        The workflow config (its factor names and parameter keys).
-    paper : PaperTables, optional
-        The paper's tables, if the caller has loaded them already.
-
-    Raises
-    ------
-    PlugcalError
-        If the config's factors are not the paper's X1–X6.
-    """
-    if paper is None:
-        from .stats.paper import load_paper_tables
-
-        paper = load_paper_tables()
-    table2 = paper.table2.set_index("factor")
-    optimum = paper.published["optimum"]
-    point = {}
-    for f in factor_table(cfg):
-        name = f["name"]
-        if name not in table2.index:
-            raise PlugcalError(f"factor {name!r} is not one of the paper's (Table 2: "
-                               f"{', '.join(table2.index)}): no paper optimum to run")
-        row = table2.loc[name]
-        point[f["key"]] = float(optimum[name]) if name in optimum else 0.5 * float(row["low_si"] + row["high_si"])
-    return point
 
 
 def point_of(design: pd.DataFrame, cfg, run: int) -> dict:

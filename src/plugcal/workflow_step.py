@@ -116,7 +116,7 @@ def step(smk):
         elif name == "verify_ttest":
             p.verify_ttest_stage(cfg, i.responses, o[0])
         elif name == "paper_replay":
-            from .stats.replay import replay_paper
+            from .report.replay import replay_paper
 
             replay_paper(Path(o.audit).parent)
         elif name == "render_report":

@@ -18,9 +18,9 @@ BOX = 0.040
 
 
 def _materials():
-    from ..specimen.setup import materials_from_config
+    from .material_config import materials_from_config
 
-    return materials_from_config({})
+    return materials_from_config({})  # the paper's Table 1
 
 
 def pack_scene(xr, dt, bonds=None, cone=False, box=(BOX, BOX), threads=1):

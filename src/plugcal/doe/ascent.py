@@ -1,4 +1,5 @@
-"""Steepest ascent ("steepest climbing") paths, best-step selection and BBD levels.
+"""Steepest ascent ("steepest climbing") paths, best-step selection by the relative error
+(paper Eq. 1, :func:`relative_error_percent`) and BBD levels.
 
 Two path modes, both in the direction that brings the response toward the target:
 
@@ -30,6 +31,22 @@ from .coding import FactorLevels
 
 MODES = ("fixed_increment", "proportional")
 EDGE_RULES = ("shift", "extend", "error")
+
+
+def relative_error_percent(reference: float, simulated: float) -> float:
+    """Paper Eq. (1): e = |F_P - F_S| / F_P * 100 (percent).
+
+    Parameters
+    ----------
+    reference : float
+        Physical reference value F_P (N), non-zero.
+    simulated : float
+        Simulated value F_S (N).
+    """
+    reference = float(reference)
+    if reference == 0.0 or not np.isfinite(reference):
+        raise PlugcalError(f"relative error needs a finite non-zero reference, got {reference}")
+    return abs(reference - float(simulated)) / abs(reference) * 100.0
 
 
 @dataclass
@@ -281,8 +298,6 @@ def best_step(responses: Sequence[float], target: float, steps: Sequence[int] | 
     steps : sequence of int, optional
         Step numbers (default 1..n).
     """
-    from ..stats.verification import relative_error_percent
-
     y = np.asarray(responses, float)
     if y.ndim != 1 or len(y) == 0:
         raise PlugcalError("best_step needs a non-empty 1-D sequence of responses")

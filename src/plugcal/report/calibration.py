@@ -14,6 +14,7 @@ import pandas as pd
 import yaml
 
 from ..io import read_json
+from ..paper_data import block_model_counts
 from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
 from ..specimen.setup import puncture_spec_from_config
 from ..stats.paper import COLUMNS
@@ -151,12 +152,12 @@ def _time_step_row(spec, used, restarts) -> dict:
 def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
     from ..doe.coding import FactorLevels
-    from ..stats.paper import load_paper_tables
-    from ..pipeline import paper_optimum_point
+    from ..stats.paper import load_paper_tables, paper_optimum_point
     from ..stats.quadratic import fit_quadratic
     from . import figures
 
     paper = load_paper_tables()
+    counts = block_model_counts(paper.paper_dir)  # the paper's block model: particles, bonds
     names = [f["name"] for f in cfg["factors"]]
     target = float(cfg["target_force"])
     page = Page("plugcal calibration report",
@@ -195,7 +196,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     c = p["cone"]
     sec.table(pd.DataFrame([
         {"item": "block geometry", "value": f"inverted square frustum {b['top_side']*1e3:g} / {b['bottom_side']*1e3:g} mm, {b['height']*1e3:g} mm high",
-         "why": "105-cell tray cell; 3882 spheres of 1 mm fill it at a plausible packing fraction (the paper gives no size)"},
+         "why": f"105-cell tray cell; {counts['particles']} spheres of 1 mm fill it at a plausible packing fraction (the paper gives no size)"},
         {"item": "block filling", "value": f"random loose cloud poured under gravity, friction x{b['fill_friction_factor']:g} during the fill, struck off at the rim",
          "why": "reaches the paper's particle count; Table 1 friction applies in every puncture"},
         {"item": "cone indenter", "value": f"{c['included_angle']:g} deg included angle, {c['base_diameter']*1e3:g} mm base, {c['shank_height']*1e3:g} mm shank",
@@ -219,9 +220,10 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
                "mean_coordination": s["mean_coordination"]}
         row.update({f"bonds at Rc={k} mm": v for k, v in s["bonds_by_contact_radius_mm"].items()})
         srows.append(row)
-    srows.append({"seed": "paper", "particles": 3882, "packing_fraction": np.nan, "mean_coordination": np.nan,
-                  "bonds at Rc=1.6 mm": 11151})
-    sec.table(pd.DataFrame(srows), caption="Specimens: count, packing fraction, coordination and the bonds that form per contact radius, beside the paper's 3882 particles / 11151 bonds.")
+    srows.append({"seed": "paper", "particles": counts["particles"], "packing_fraction": np.nan,
+                  "mean_coordination": np.nan, "bonds at Rc=1.6 mm": counts["bonds"]})
+    sec.table(pd.DataFrame(srows), caption="Specimens: count, packing fraction, coordination and the bonds that form per contact radius, "
+                                           f"beside the paper's {counts['particles']} particles / {counts['bonds']} bonds.")
     for d in runs:
         for png, cap in (("block.png", "Block and its bond network (Fig. 3 analogue)"),
                          ("cut.png", "Mid-plane cut after the puncture, broken bonds red (Fig. 5 analogue)"),

@@ -26,9 +26,12 @@ import numpy as np
 from ..errors import PlugcalError
 from ..io import atomic_savez
 from .. import __version__
+from ..paper_data import block_model_counts
 
-PAPER_PARTICLES = 3882
-PAPER_BONDS = 11151
+# the paper's block model (its text, config/paper/table1_material.yaml): the default particle
+# count, and the bond count every specimen's statistics are set beside
+PAPER_PARTICLES = block_model_counts()["particles"]
+PAPER_BONDS = block_model_counts()["bonds"]
 
 
 @dataclass(frozen=True)

@@ -54,7 +54,7 @@ def puncture_to_directory(block, params, spec, materials, interactions, out, sna
                             x0=block.x, bond_i=i, bond_j=j, bond_intact=intact,
                             cone_apex_z=sim.wall_position("cone")[2])
         if figures:
-            from ..report.renders import render_block, render_cut, render_stages
+            from .renders import render_block, render_cut, render_stages
 
             (tmp / "block.png").write_bytes(render_block(block.x, block.r, i, j))
             (tmp / "cut.png").write_bytes(render_cut(block.x, sim.positions(), block.r, i, j, intact,

@@ -1,5 +1,8 @@
 """Build the specimen and puncture objects from the ``materials``/``block``/``puncture``
-sections of a plugcal config (validated mappings, SI units)."""
+sections of a plugcal config (validated mappings, SI units).
+
+The materials are built by :mod:`plugcal.dem.material_config` (the engine's benchmarks
+need them too); :func:`materials_from_config` here is its entry point beside the others."""
 
 from __future__ import annotations
 
@@ -8,16 +11,6 @@ from dataclasses import fields
 from ..errors import PlugcalError
 from .block import BlockSpec
 from .puncture import ConeSpec, PunctureSpec
-
-#: Table 1 of the paper (SI); the default when a config omits them
-PAPER_MATERIALS = {
-    "substrate": {"density": 395.0, "youngs": 1.25e6, "poisson": 0.43},
-    "steel": {"density": 7850.0, "youngs": 7.0e10, "poisson": 0.35},
-}
-PAPER_INTERACTIONS = [
-    {"pair": ["substrate", "substrate"], "restitution": 0.20, "static_friction": 0.65, "rolling_friction": 0.43},
-    {"pair": ["substrate", "steel"], "restitution": 0.21, "static_friction": 0.44, "rolling_friction": 0.13},
-]
 
 
 def _build(cls, data, where):
@@ -33,37 +26,13 @@ def _build(cls, data, where):
 
 
 def materials_from_config(cfg):
-    """(materials, interactions) as engine objects from ``cfg['materials']``/``['interactions']``."""
-    from ..dem import Interaction, Material
+    """``(materials, interactions)`` engine objects from ``cfg['materials']``/``['interactions']``
+    (the paper's Table 1 where they are missing); see
+    :func:`plugcal.dem.material_config.materials_from_config`."""
+    # imported here: the engine package loads numba, which the statistics need not
+    from ..dem.material_config import materials_from_config as build
 
-    mats = cfg.get("materials") or PAPER_MATERIALS
-    inters = cfg.get("interactions") or PAPER_INTERACTIONS
-    materials = [Material(name=name, **_check_keys(v, {"density", "youngs", "poisson"}, f"materials.{name}"))
-                 for name, v in mats.items()]
-    for need in ("substrate", "steel"):
-        if need not in mats:
-            raise PlugcalError(f"materials: the puncture test needs a material named {need!r}")
-    interactions = []
-    for k, it in enumerate(inters):
-        it = dict(it)
-        pair = it.pop("pair", None)
-        if not isinstance(pair, (list, tuple)) or len(pair) != 2:
-            raise PlugcalError(f"interactions[{k}].pair must be a list of two material names")
-        _check_keys(it, {"restitution", "static_friction", "rolling_friction"}, f"interactions[{k}]")
-        interactions.append(Interaction(pair[0], pair[1], **it))
-    return materials, interactions
-
-
-def _check_keys(data, allowed, where):
-    if not isinstance(data, dict):
-        raise PlugcalError(f"{where}: expected a mapping")
-    unknown = set(data) - allowed
-    if unknown:
-        raise PlugcalError(f"{where}: unknown key {sorted(unknown)[0]!r}")
-    missing = allowed - set(data) - {"rolling_friction"}
-    if missing:
-        raise PlugcalError(f"{where}: missing key {sorted(missing)[0]!r}")
-    return data
+    return build(cfg)
 
 
 def block_spec_from_config(cfg) -> BlockSpec:

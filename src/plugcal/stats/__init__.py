@@ -10,7 +10,7 @@ optimize      :func:`optimize.optimize_to_target` -> :class:`optimize.Optimizati
 verification  relative error (Eq. 1), SPSS one-sample / independent-samples t-tests, :func:`verification.verify`
 datafile      reading a user's DOE CSV with one-line errors
 paper         :func:`paper.load_paper_tables` for ``config/paper``
-replay        :func:`replay.replay_paper` (the ``plugcal replay-paper`` command)
-pages         HTML pages of the ``plugcal analyze`` commands
+replay        :func:`replay.replay`: the paper's statistics recomputed and audited
+              (written with its page by :func:`plugcal.report.replay.replay_paper`)
 commands      CLI registration
 """

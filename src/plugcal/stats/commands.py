@@ -76,7 +76,7 @@ def _load(args):
 
 def _run_screening(args) -> int:
     from ..io import atomic_directory, atomic_write_csv, atomic_write_json, atomic_write_text
-    from .pages import screening_page
+    from ..report.pages import screening_page
     from .screening import screening_anova
 
     factors, levels, data = _load(args)
@@ -114,7 +114,7 @@ def _parse_point(text, factors):
 def _run_rsm(args) -> int:
     from ..io import atomic_directory, atomic_write_csv, atomic_write_json, atomic_write_text
     from .optimize import optimize_to_target
-    from .pages import rsm_page
+    from ..report.pages import rsm_page
     from .quadratic import fit_quadratic
 
     factors, levels, data = _load(args)
@@ -149,7 +149,7 @@ def _run_replay(args) -> int:
     from pathlib import Path
 
     from ..errors import PlugcalError
-    from .replay import replay_paper
+    from ..report.replay import replay_paper
 
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise PlugcalError(f"--out {args.out} exists and is not a directory")

@@ -16,6 +16,7 @@ import pandas as pd
 from ..doe.coding import FactorLevels
 from ..errors import PlugcalError
 from ..io import read_yaml
+from ..paper_data import default_paper_dir, read_table1
 
 #: factor symbol -> column name in the table files (SI units in values)
 COLUMNS = {
@@ -28,16 +29,6 @@ COLUMNS = {
 }
 RESPONSE = "max_force_n"
 BBD_FACTORS = ("X2", "X3", "X6")
-
-
-def default_paper_dir() -> Path:
-    """``config/paper`` of the checkout (walks up from this file); falls back to ./config/paper."""
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        cand = parent / "config" / "paper"
-        if (cand / "table3_screening_runs.csv").is_file():
-            return cand
-    return Path("config/paper")
 
 
 @dataclass
@@ -114,7 +105,7 @@ def load_paper_tables(paper_dir: str | Path | None = None) -> PaperTables:
     """Load every transcribed table of the paper (SI units). See ``config/paper/README.md``."""
     d = Path(paper_dir) if paper_dir is not None else default_paper_dir()
     t = PaperTables(
-        table1=read_yaml(d / "table1_material.yaml"),
+        table1=read_table1(d),
         table2=_csv(d / "table2_screening_levels.csv"),
         table3=_csv(d / "table3_screening_runs.csv"),
         table4=_csv(d / "table4_screening_anova.csv"),
@@ -134,3 +125,42 @@ def load_paper_tables(paper_dir: str | Path | None = None) -> PaperTables:
         if missing:
             raise PlugcalError(f"{d}/{name}: missing column(s) {', '.join(missing)}")
     return t
+
+
+def paper_optimum_point(cfg, paper: PaperTables | None = None) -> dict:
+    """The paper's calibrated parameter set as bond parameters (SI, by parameter key).
+
+    Its Design-Expert optimum (X2, X3, X6; ``config/paper/published.yaml``) with the other
+    factors at the mid-level of its Table 2, as the paper's verification ran them: the
+    paper's values, whatever factor ranges the config sets.
+
+    Parameters
+    ----------
+    cfg : dict
+        The workflow config (its ``factors``: names and parameter keys).
+    paper : PaperTables, optional
+        The paper's tables, if the caller has loaded them already.
+
+    Returns
+    -------
+    dict
+        ``{parameter key: value}`` in SI units (m, N/m³, Pa).
+
+    Raises
+    ------
+    PlugcalError
+        If the config's factors are not the paper's X1–X6.
+    """
+    if paper is None:
+        paper = load_paper_tables()
+    table2 = paper.table2.set_index("factor")
+    optimum = paper.published["optimum"]
+    point = {}
+    for f in cfg["factors"]:
+        name = f["name"]
+        if name not in table2.index:
+            raise PlugcalError(f"factor {name!r} is not one of the paper's (Table 2: "
+                               f"{', '.join(table2.index)}): no paper optimum to run")
+        row = table2.loc[name]
+        point[f["key"]] = float(optimum[name]) if name in optimum else 0.5 * float(row["low_si"] + row["high_si"])
+    return point

@@ -1,8 +1,9 @@
 """Replay of the paper's statistics from its own tables, with an audit of every number.
 
-:func:`replay_paper` recomputes Table 4 from Table 3, the steepest-climbing path and its
+:func:`replay` recomputes Table 4 from Table 3, the steepest-climbing path and its
 relative errors (Table 5), Table 8 and both regression equations from Table 7, the
-optimum for 4.633 N and the verification t-test, and writes
+optimum for 4.633 N and the verification t-test;
+:func:`plugcal.report.replay.replay_paper` writes
 
 ``audit.csv``
     one row per published number: ``section, item, published, recomputed, difference,
@@ -21,6 +22,7 @@ the data allow an explanation (see ``findings`` in replay.json).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -376,13 +378,58 @@ def _verification(T, model, audit: Audit, findings: list[str]):
     return {"sd_required": s_req, "sd_required_range": [s_lo, s_hi], "sd_pure_error": s_pe, "p_with_pure_error_sd": p_pe, "sd_required_two_sample": s_ind}
 
 
-def replay_paper(out_dir: str | Path, paper_dir: str | Path | None = None, seed: int = 0) -> dict:
-    """Recompute the paper's statistics from its tables and write the audit to ``out_dir``.
+@dataclass
+class PaperReplay:
+    """The paper's statistics recomputed from its own tables (:func:`replay`).
+
+    Attributes
+    ----------
+    tables : PaperTables
+        The transcribed tables the replay read.
+    screening : ScreeningResult
+        Table 4 recomputed from Table 3.
+    path : AscentPath
+        The paper's steepest-climbing path (Table 5).
+    best : BestStep
+        Its relative errors (Eq. 1) and best step.
+    model : QuadraticResult
+        Table 8 and Eq. 2 recomputed from Table 7.
+    optimum, nearest : OptimizationResult
+        Our optimum for 4.633 N (rule ``center``) and the level-set point nearest the
+        published optimum.
+    published_point : dict
+        The published optimum in natural and coded units.
+    audit : DataFrame
+        One row per published number (the columns of ``audit.csv``).
+    findings : list of str
+        The explained disagreements.
+    doc : dict
+        Everything above as JSON-ready mappings (``replay.json``).
+    """
+
+    tables: object
+    screening: object
+    path: object
+    best: object
+    model: object
+    optimum: object
+    nearest: object
+    published_point: dict
+    audit: pd.DataFrame
+    findings: list
+    doc: dict
+
+    @property
+    def counts(self) -> dict:
+        """``n_agree``, ``n_disagree``, ``n_derived``: the audit's verdicts counted."""
+        return dict(self.doc["summary"])
+
+
+def replay(paper_dir: str | Path | None = None, seed: int = 0) -> PaperReplay:
+    """Recompute the paper's statistics from its tables and audit every published number.
 
     Parameters
     ----------
-    out_dir : path
-        Output directory, written atomically (``audit.csv``, ``replay.json``, ``replay.html``).
     paper_dir : path, optional
         Transcribed tables (default ``config/paper``).
     seed : int
@@ -390,11 +437,10 @@ def replay_paper(out_dir: str | Path, paper_dir: str | Path | None = None, seed:
 
     Returns
     -------
-    dict
-        ``n_agree``, ``n_disagree``, ``n_derived``, ``findings`` and the output paths.
+    PaperReplay
+        The recomputed analyses, the audit and the findings; :func:`plugcal.report.replay.replay_paper`
+        writes them with the HTML page.
     """
-    from ..io import atomic_directory, atomic_write_csv, atomic_write_json, atomic_write_text
-
     T = load_paper_tables(paper_dir)
     audit = Audit()
     findings: list[str] = []
@@ -423,50 +469,5 @@ def replay_paper(out_dir: str | Path, paper_dir: str | Path | None = None, seed:
         "optimum": {"ours": opt.to_dict(max_level_set=100), "nearest_to_published": near.chosen, "published_point": pub_pt},
         "verification": ver,
     }
-    html = _page(T, scr, path, bs, model, opt, near, pub_pt, frame, findings)
-    with atomic_directory(out_dir) as tmp:
-        atomic_write_csv(tmp / "audit.csv", frame)
-        atomic_write_json(tmp / "replay.json", doc)
-        atomic_write_text(tmp / "replay.html", html)
-    out = Path(out_dir)
-    return {**doc["summary"], "findings": findings, "audit": str(out / "audit.csv"), "json": str(out / "replay.json"), "html": str(out / "replay.html")}
-
-
-def _page(T, scr, path, bs, model, opt, near, pub_pt, audit_frame, findings) -> str:
-    from ..report import figures
-    from ..report.html import Page
-
-    page = Page("Replay of the paper's statistics", subtitle="Every published number beside the one recomputed from the paper's own tables")
-    sec = page.section("Findings")
-    for f in findings:
-        sec.note(f, "warning")
-    c = audit_frame["verdict"].value_counts().to_dict()
-    sec.text(f"{c.get('agrees', 0)} published numbers agree to the printed precision, {c.get('disagrees', 0)} do not; "
-             f"{c.get('derived', 0)} further checks have no printed counterpart.")
-    sec = page.section("Screening (Tables 3 and 4)")
-    sec.table(scr.anova, caption="Recomputed Table 4 (Minitab layout)", formats={"P-Value": ".5f"})
-    sec.table(T.table4, caption="Table 4 as printed")
-    coef = scr.coefficients.iloc[1:]
-    sec.figure(figures.pareto_chart(list(coef["Term"]), list(coef["T-Value"]), scr.t_critical, scr.alpha), width="55%")
-    sec = page.section("Steepest climbing (Table 5)")
-    sec.table(bs.table, caption="Relative error with F_P = 4.633 N")
-    sec.figure(figures.ascent_path_chart(list(bs.table["Step"]), list(bs.table["relative_error_percent"]), bs.best,
-                                         list(bs.table["response"]), bs.target, "max force [N]"), width="55%")
-    for n in path.notes:
-        sec.note(n)
-    sec = page.section("Box-Behnken (Tables 7 and 8, Eq. 2)")
-    sec.table(model.anova, caption="Recomputed Table 8 (Design-Expert layout, Type III)", formats={"p-value": ".4f"})
-    sec.table(T.table8, caption="Table 8 as printed")
-    sec.table(pd.DataFrame([model.fit_statistics]), caption="Fit statistics")
-    sec.pre("Coded: " + model.coded_equation["text"] + "\nActual (SI): " + model.actual_equation["text"])
-    scale = T.display_scale()
-    units = {"X2": "x10^6 N/m^3", "X3": "x10^6 N/m^3", "X6": "mm"}
-    for label, png in figures.response_surfaces(model, display_scale=scale, units=units):
-        sec.figure(png, caption=label, width="32%")
-    sec = page.section("Optimum for 4.633 N")
-    sec.table(opt.solutions.head(15), caption="Ranked D = 1 solutions (multi-start Nelder-Mead)")
-    sec.figure(figures.level_set_contours(model, opt.target, [opt.chosen["coded"][f] for f in model.factors], list(pub_pt["coded_table6"])),
-               caption="Level set y_hat = 4.633 N; * our choice (nearest the centre), x the published optimum in Table 6 coding")
-    sec = page.section("Audit")
-    sec.table(audit_frame, caption="audit.csv", highlight=[v == "disagrees" for v in audit_frame["verdict"]], max_rows=None)
-    return page.render()
+    return PaperReplay(tables=T, screening=scr, path=path, best=bs, model=model, optimum=opt, nearest=near,
+                       published_point=pub_pt, audit=frame, findings=findings, doc=doc)

@@ -14,23 +14,9 @@ from typing import Sequence
 import numpy as np
 from scipy import stats
 
+# Eq. (1) is defined with the best-step rule it serves first (doe sits below stats)
+from ..doe.ascent import relative_error_percent
 from ..errors import PlugcalError
-
-
-def relative_error_percent(reference: float, simulated: float) -> float:
-    """Paper Eq. (1): e = |F_P - F_S| / F_P * 100 (percent).
-
-    Parameters
-    ----------
-    reference : float
-        Physical reference value F_P (N), non-zero.
-    simulated : float
-        Simulated value F_S (N).
-    """
-    reference = float(reference)
-    if reference == 0.0 or not np.isfinite(reference):
-        raise PlugcalError(f"relative error needs a finite non-zero reference, got {reference}")
-    return abs(reference - float(simulated)) / abs(reference) * 100.0
 
 
 def _sample(values, what: str, min_n: int = 2) -> np.ndarray:

@@ -1,5 +1,8 @@
-"""PNG renders of the block for the report: the bond network (paper Fig. 3) and a
-mid-plane cut through the punctured block with broken bonds marked (Fig. 5)."""
+"""PNG renders of a block specimen: the bond network (paper Fig. 3) and a mid-plane cut
+through the punctured block with broken bonds marked (Fig. 5).
+
+They live with the specimen, not in :mod:`plugcal.report`, because a puncture run writes
+them into its own directory (:mod:`plugcal.specimen.run`); the report only embeds them."""
 
 from __future__ import annotations
 

@@ -1,11 +1,13 @@
-"""HTML pages for ``plugcal analyze``: tables and inline figures from the result objects."""
+"""HTML pages for ``plugcal analyze``: tables and inline figures from the statistics result
+objects (:class:`~plugcal.stats.screening.ScreeningResult`, ``QuadraticResult``,
+``OptimizationResult``)."""
 
 from __future__ import annotations
 
 import pandas as pd
 
-from ..report import figures
-from ..report.html import Page
+from . import figures
+from .html import Page
 
 
 def screening_page(result, title: str = "Screening analysis") -> str:
