@@ -11,8 +11,9 @@ import contextlib
 import traceback
 from pathlib import Path
 
+from . import interrupts
 from .errors import PlugcalError
-from .io import atomic_write_text
+from .io import atomic_write_text, output_policy
 
 
 @contextlib.contextmanager
@@ -22,16 +23,24 @@ def logged(smk):
         yield print
         return
     Path(log).parent.mkdir(parents=True, exist_ok=True)
-    with open(log, "w", buffering=1) as fh, contextlib.redirect_stdout(fh), contextlib.redirect_stderr(fh):
+    with open(log, "w", buffering=1) as fh, contextlib.redirect_stdout(fh), contextlib.redirect_stderr(fh), \
+            interrupts.handling():
         def say(msg):
             print(msg, file=fh, flush=True)
 
         try:
             yield say
+        except KeyboardInterrupt:
+            # SIGTERM from Snakemake or the scheduler: the temporary output is gone already
+            print("plugcal: interrupted", file=fh, flush=True)
+            raise SystemExit(130) from None
         except PlugcalError as exc:
             print(f"plugcal: error: {exc}", file=fh, flush=True)
             raise SystemExit(1) from None
         except Exception:
+            if interrupts.requested():
+                print("plugcal: interrupted", file=fh, flush=True)
+                raise SystemExit(130) from None
             # a defect, not bad input: keep the whole traceback in the job's log
             traceback.print_exc(file=fh)
             raise SystemExit(1) from None
@@ -79,9 +88,11 @@ def dem_puncture(smk):
         params = BondParams.from_mapping(dict(point), where=where)
         say(f"parameters: {params}")
         materials, interactions = materials_from_config(cfg)
-        res = puncture_to_directory(block, params, puncture_spec_from_config(cfg), materials,
-                                    interactions, smk.output[0], snapshots=bool(smk.params.figures),
-                                    figures=bool(smk.params.figures), log=say)
+        # the run directory's manifest says 'puncture', as for the command line
+        with output_policy("puncture"):
+            res = puncture_to_directory(block, params, puncture_spec_from_config(cfg), materials,
+                                        interactions, smk.output[0], snapshots=bool(smk.params.figures),
+                                        figures=bool(smk.params.figures), log=say)
         say(f"max puncture force {res['max_force_n']:.4f} N; {res['bonds_broken']} of "
             f"{res['bonds_formed']} bonds broken; {res['wall_seconds']:.1f} s")
 
@@ -118,7 +129,8 @@ def step(smk):
         elif name == "paper_replay":
             from .report.replay import replay_paper
 
-            replay_paper(Path(o.audit).parent)
+            with output_policy("replay-paper"):
+                replay_paper(Path(o.audit).parent)
         elif name == "render_report":
             from .report.calibration import render_calibration_report
 

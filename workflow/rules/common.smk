@@ -8,9 +8,25 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from snakemake.utils import validate
 
 from plugcal import pipeline
+from plugcal.config import check_workflow_config
 from plugcal.dem import settings as dem_settings
+from plugcal.errors import PlugcalError
 
 
+def _startup_check():
+    """Schema, finiteness and design-range checks of the merged config, before any job:
+    one line naming the file, line and key, never Snakemake's dump of the schema."""
+    user = [str(f) for f in workflow.overwrite_configfiles or []]
+    files = [str(f) for f in workflow.configfiles if str(f) not in user] + user
+    try:
+        check_workflow_config(config, files=files, user_files=user)
+    except PlugcalError as exc:
+        print(f"plugcal: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+
+
+_startup_check()
+# the defaults of the schema (the check above has passed: this cannot fail)
 validate(config, "../schemas/config.schema.yaml", set_default=True)
 
 STAGES = ["screening", "ascent", "bbd", "verify"]

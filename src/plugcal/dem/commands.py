@@ -17,21 +17,27 @@ from __future__ import annotations
 
 import sys
 
+from ..errors import PlugcalError
+
 
 def register(subparsers) -> None:
     """Add this package's commands to the ``plugcal`` parser."""
+    from ..cli import add_force_option
+
     dem = subparsers.add_parser("dem", help="run DEM scene files and the engine's verification suite")
     sub = dem.add_subparsers(dest="dem_command", metavar="DEM_COMMAND", parser_class=type(dem))
 
     run = sub.add_parser("run", help="simulate a scene file (see docs/scene-format.md)")
     run.add_argument("scene", metavar="SCENE.yaml", help="scene file")
     run.add_argument("--out", required=True, metavar="DIR", help="output directory (written atomically)")
+    add_force_option(run)
     run.set_defaults(func=_run)
 
     ver = sub.add_parser("verify", help="run the verification cases (see docs/validation.md)")
     ver.add_argument("--out", required=True, metavar="DIR", help="output directory (verification.csv, verification.md)")
     ver.add_argument("--case", action="append", dest="cases", metavar="NAME",
                      help="run only this case (repeatable); default all")
+    add_force_option(ver)
     ver.set_defaults(func=_verify)
     ben = sub.add_parser("bench", help="particle-steps per second: case a (resting pack), b (bonded, cone), scaling")
     ben.add_argument("--case", choices=["a", "b", "scaling"], default="a")
@@ -39,6 +45,7 @@ def register(subparsers) -> None:
     ben.add_argument("--steps", type=int, default=20000, help="timed steps (default 20000)")
     ben.add_argument("--threads", type=int, default=1, help="threads of the bond pass (case b only)")
     ben.add_argument("--out", help="also write the result as JSON to this file")
+    add_force_option(ben)
     ben.set_defaults(func=_bench)
     dem.set_defaults(func=lambda args: (dem.print_help(), 2)[1])
 
@@ -50,7 +57,7 @@ def _bench(args) -> int:
     import pandas as pd
 
     from ..errors import PlugcalError
-    from ..io import atomic_write_json, to_jsonable
+    from ..io import atomic_write_json, check_output_file, to_jsonable
     from . import bench
 
     pack = Path(args.pack) if args.pack else Path(__file__).resolve().parents[3] / "benchmarks/data/pack_4000.csv"
@@ -64,6 +71,8 @@ def _bench(args) -> int:
         raise PlugcalError("--steps must be >= 1")
     if args.threads != 1 and args.case != "b":
         raise PlugcalError("--threads applies to case b only (case a has no bonds)")
+    if args.out:
+        check_output_file(args.out, args.force, is_own=_is_bench_file)
     if args.case == "b":
         result = bench.case_b(xr, args.steps, threads=args.threads)
     else:
@@ -74,24 +83,27 @@ def _bench(args) -> int:
     return 0
 
 
-def _check_out(out):
-    from pathlib import Path
-
-    from ..errors import PlugcalError
-
-    if Path(out).exists() and not Path(out).is_dir():
-        raise PlugcalError(f"--out {out} exists and is not a directory")
-
-
 def _run(args) -> int:
+    from ..io import check_output_dir
     from .scene import run_scene
 
-    _check_out(args.out)
+    check_output_dir(args.out, "dem run", args.force)
     summary = run_scene(args.scene, args.out)
     print(f"plugcal dem run: {summary['steps']} steps of {summary['dt_s']:.3g} s, "
           f"{summary['particles']} particles, {summary['bonds_formed']} bonds "
           f"({summary['bonds_broken']} broken) -> {args.out}")
     return 0
+
+
+def _is_bench_file(path) -> bool:
+    """Whether ``path`` is a result of ``plugcal dem bench --out`` (so it may be replaced)."""
+    import json
+    from pathlib import Path
+
+    try:
+        return isinstance(json.loads(Path(path).read_text(encoding="utf-8")), dict)
+    except (OSError, ValueError):
+        return False
 
 
 def markdown_table(frame) -> str:
@@ -106,10 +118,10 @@ def markdown_table(frame) -> str:
 
 
 def _verify(args) -> int:
-    from ..io import atomic_directory, atomic_write_csv, atomic_write_text
+    from ..io import atomic_directory, atomic_write_csv, atomic_write_text, check_output_dir
     from .verification import rows_frame, run_cases
 
-    _check_out(args.out)
+    check_output_dir(args.out, "dem verify", args.force)
     rows = run_cases(args.cases)
     frame = rows_frame(rows)
     with atomic_directory(args.out) as tmp:

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import PlugcalError
+from ..validation import check_finite, first_error, schema_message, where
 
 _NUM = {"type": "number"}
 _POS = {"type": "number", "exclusiveMinimum": 0}
@@ -133,68 +134,35 @@ def _wall_schema(kind):
             "properties": {**_WALL_COMMON, **props}}
 
 
-def _where(path) -> str:
-    out = ""
-    for p in path:
-        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
-    return out
-
-
 def _message(err, prefix=()) -> str:
     """One line naming the key for a jsonschema ValidationError."""
-    return _message_at(err, _where(list(prefix) + list(err.absolute_path)))
+    return _message_at(err, where(list(prefix) + list(err.absolute_path)))
 
 
-def _message_at(err, where) -> str:
-    text = _message_body(err, where or "scene")
-    return text[len("scene: "):] if not where and text.startswith("scene: ") else text
+def _message_at(err, at) -> str:
+    text = _message_body(err, at or "scene")
+    return text[len("scene: "):] if not at and text.startswith("scene: ") else text
 
 
-def _message_body(err, where) -> str:
-    v = err.validator
-    if v == "additionalProperties":
-        allowed = sorted(err.schema.get("properties", {}))
-        extra = sorted(set(err.instance) - set(allowed))
-        if extra:
-            return (f"{where}: unknown key {extra[0]!r}"
-                    + (f" (allowed: {', '.join(allowed)})" if allowed else ""))
-        return f"{where}: {err.message}"
-    if v == "required":
-        missing = [k for k in err.validator_value if k not in err.instance]
-        return f"{where}: missing required key {missing[0]!r}"
-    if v == "oneOf" and where.endswith("particles"):
-        return f"{where}: give exactly one of 'file' (a CSV) or 'list' (inline rows)"
-    if v in ("type", "anyOf"):
-        want = err.schema.get("type") or "a valid value"
-        if v == "anyOf":
-            want = " or ".join(str(s.get("type", s.get("const", "?"))) for s in err.validator_value)
-        return f"{where}: expected {want}, got {err.instance!r}"
-    if v in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
-        op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=",
-              "exclusiveMaximum": "<"}[v]
-        return f"{where}: must be {op} {err.validator_value}, got {err.instance!r}"
-    if v == "enum":
-        return f"{where}: must be one of {err.validator_value}, got {err.instance!r}"
-    if v in ("minItems", "maxItems"):
-        return f"{where}: wrong number of items ({err.message})"
-    return f"{where}: {err.message}"
+def _message_body(err, at) -> str:
+    if err.validator == "oneOf" and at.endswith("particles"):
+        return f"{at}: give exactly one of 'file' (a CSV) or 'list' (inline rows)"
+    return schema_message(err, at)
 
 
 def validate(data, source="scene") -> None:
     """Check a parsed scene mapping against :data:`SCHEMA` (and the per-type wall schemas)."""
-    import jsonschema
-
     if not isinstance(data, dict):
         raise PlugcalError(f"{source}: a scene must be a mapping of keys, got {type(data).__name__}")
-    validator = jsonschema.Draft202012Validator(SCHEMA)
-    errors = sorted(validator.iter_errors(data), key=lambda e: (len(e.absolute_path), str(e.absolute_path)))
-    if errors:
-        raise PlugcalError(f"{source}: {_message(jsonschema.exceptions.best_match(errors))}")
+    err = first_error(SCHEMA, data)
+    if err is not None:
+        raise PlugcalError(f"{source}: {_message(err)}")
     for k, wall in enumerate(data.get("walls") or []):
-        sub = jsonschema.Draft202012Validator(_wall_schema(wall["type"]))
-        errs = list(sub.iter_errors(wall))
-        if errs:
-            raise PlugcalError(f"{source}: {_message(jsonschema.exceptions.best_match(errs), ['walls', k])}")
+        err = first_error(_wall_schema(wall["type"]), wall)
+        if err is not None:
+            raise PlugcalError(f"{source}: {_message(err, ['walls', k])}")
+    # NaN passes every comparison of a schema (.nan in YAML): refuse it by key
+    check_finite(data, source)
 
 
 # ------------------------------------------------------------------ particles

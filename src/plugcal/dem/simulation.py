@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from .. import interrupts
 from ..errors import PlugcalError
 from . import settings  # noqa: F401  (configures the numba cache before numba compiles)
 from .bond import bond_arrays, bond_parameters
@@ -518,7 +519,8 @@ class Simulation:
         Times are kept as step counts: an output is taken at the step nearest to each
         multiple of ``output.interval`` and at the end of the run.
         """
-        with self._threads():
+        # a signal during a compiled chunk is raised between chunks (plugcal.interrupts)
+        with self._threads(), interrupts.deferred():
             return self._run(duration, callback, until)
 
     @contextlib.contextmanager
@@ -564,6 +566,7 @@ class Simulation:
             self.bonds_broken += int(broken)
             self.rebuilds += int(rebuilds)
             self._check_info(done)
+            interrupts.check()
             self.step += done
             self.time = self.step * self.dt
             mean = self._wforce_sum / max(done, 1)

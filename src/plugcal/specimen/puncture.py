@@ -91,6 +91,9 @@ class BondParams:
             if key not in data:
                 raise PlugcalError(f"{where}: missing key {key!r}")
             try:
+                # YAML's true is not 1 Pa: a boolean is refused, not converted
+                if isinstance(data[key], bool):
+                    raise TypeError
                 value = float(data[key])
             except (TypeError, ValueError):
                 raise PlugcalError(f"{where}.{key}: not a number: {data[key]!r}") from None

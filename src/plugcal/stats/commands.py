@@ -15,9 +15,13 @@ Each writes its output directory atomically. Heavy imports stay inside the handl
 
 from __future__ import annotations
 
+import math
+
 
 def register(subparsers) -> None:
     """Add this package's commands to the ``plugcal`` parser."""
+    from ..cli import add_force_option
+
     analyze = subparsers.add_parser("analyze", help="analyse your own DOE table (screening ANOVA or RSM)")
     sub = analyze.add_subparsers(dest="analysis", metavar="ANALYSIS", parser_class=type(analyze))
 
@@ -32,6 +36,7 @@ def register(subparsers) -> None:
             "factor columns must be coded",
         )
         p.add_argument("--out", required=True, metavar="DIR", help="output directory (written atomically)")
+        add_force_option(p)
 
     scr = sub.add_parser("screening", help="Minitab-style ANOVA of a two-level (fractional) factorial")
     common(scr)
@@ -54,20 +59,22 @@ def register(subparsers) -> None:
     rp = subparsers.add_parser("replay-paper", help="recompute the paper's published statistics and write an audit")
     rp.add_argument("--out", required=True, metavar="DIR", help="output directory (audit.csv, replay.json, replay.html)")
     rp.add_argument("--paper-dir", dest="paper_dir", help="transcribed paper tables (default config/paper)")
+    add_force_option(rp)
     rp.set_defaults(func=_run_replay)
 
 
 def _load(args):
     from ..doe.coding import parse_levels_spec
     from ..errors import PlugcalError
+    from ..io import check_output_dir
     from .datafile import parse_factor_list, read_doe_csv
-
-    from pathlib import Path
 
     if not 0.0 < args.alpha < 1.0:
         raise PlugcalError(f"--alpha must be between 0 and 1, got {args.alpha}")
-    if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise PlugcalError(f"--out {args.out} exists and is not a directory")
+    target = getattr(args, "target", None)
+    if target is not None and not math.isfinite(target):
+        raise PlugcalError(f"--target must be a finite number, got {target}")
+    check_output_dir(args.out, f"analyze {args.analysis}", args.force)
     factors = parse_factor_list(args.factors)
     levels = parse_levels_spec(args.levels, factors) if args.levels is not None else None
     data = read_doe_csv(args.data, factors, args.response)
@@ -146,13 +153,10 @@ def _run_rsm(args) -> int:
 
 
 def _run_replay(args) -> int:
-    from pathlib import Path
-
-    from ..errors import PlugcalError
+    from ..io import check_output_dir
     from ..report.replay import replay_paper
 
-    if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise PlugcalError(f"--out {args.out} exists and is not a directory")
+    check_output_dir(args.out, "replay-paper", args.force)
     summary = replay_paper(args.out, paper_dir=args.paper_dir)
     print(
         f"wrote {args.out}/audit.csv, replay.json, replay.html: "
