@@ -3,7 +3,7 @@ function, goes to the importer's own package or to a lower layer (issue 21, item
 
 The layers, bottom first::
 
-    errors < io, paper_data, validation, interrupts < dem, doe < stats, specimen < report < pipeline
+    errors < io, paper_data, summary, validation, interrupts < dem, doe < stats, specimen < report < pipeline
            < entry points (cli, __main__, workflow_step, config, every ``*.commands`` module)
 
 Packages on one layer do not import each other either (``dem`` is not built on ``doe``,
@@ -23,7 +23,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "plugcal"
 #: top-level module or package of plugcal -> layer (higher may import lower)
 LAYERS = {
     "__init__": 0, "errors": 0,
-    "io": 1, "paper_data": 1, "validation": 1, "interrupts": 1,
+    "io": 1, "paper_data": 1, "summary": 1, "validation": 1, "interrupts": 1,
     "dem": 2, "doe": 2,
     "stats": 3, "specimen": 3,
     "report": 4,

@@ -34,6 +34,13 @@ def factor_table(cfg) -> list[dict]:
     return list(cfg["factors"])
 
 
+def alpha_of(cfg) -> float:
+    """The significance level of every test of the workflow (``screening.alpha``) [-]: the
+    screening ANOVA, the Box-Behnken ANOVA and its intervals, and the verification t-test
+    (at confidence 1 - alpha)."""
+    return float(cfg["screening"]["alpha"])
+
+
 def screening_levels(cfg):
     from .doe.coding import FactorLevels
 
@@ -166,8 +173,7 @@ def analyze_screening_stage(cfg, responses_csv, out_json, pareto_png):
 
     data = pd.read_csv(responses_csv)
     levels = screening_levels(cfg)
-    res = screening_anova(data, list(levels.names), RESPONSE, alpha=float(cfg["screening"]["alpha"]),
-                          levels=levels)
+    res = screening_anova(data, list(levels.names), RESPONSE, alpha=alpha_of(cfg), levels=levels)
     atomic_write_json(out_json, res.to_dict())
     coef = res.coefficients[res.coefficients["Term"] != "Constant"]
     atomic_write_bytes(pareto_png, pareto_chart(list(coef["Term"]), list(coef["T-Value"]),
@@ -350,18 +356,19 @@ def fit_bbd_stage(cfg, best_json, responses_csv, out_json):
 
     lv = _bbd_levels(best_json)
     data = pd.read_csv(responses_csv)
-    res = fit_quadratic(data, list(lv.names), RESPONSE, levels=lv,
-                        alpha=float(cfg["screening"]["alpha"]))
+    res = fit_quadratic(data, list(lv.names), RESPONSE, levels=lv, alpha=alpha_of(cfg))
     atomic_write_json(out_json, res.to_dict())
     return res
 
 
-def optimise_stage(cfg, best_json, responses_csv, out_json, contour_png):
-    """Desirability optimisation of the fitted surface to the target force."""
+def optimise_stage(cfg, model_json, out_json, contour_png):
+    """Desirability optimisation of the fitted surface (``model.json`` of :func:`fit_bbd_stage`,
+    loaded, not fitted again) to the target force."""
     from .report.figures import level_set_contours
     from .stats.optimize import optimize_to_target
+    from .stats.quadratic import QuadraticResult
 
-    model = fit_bbd_stage(cfg, best_json, responses_csv, out_json=Path(out_json).with_suffix(".model.json"))
+    model = QuadraticResult.from_dict(read_json(model_json))
     opt = cfg["optimise"]
     res = optimize_to_target(model, float(cfg["target_force"]), n_starts=int(opt["starts"]),
                              seed=int(cfg["seed"]), rule=opt["rule"])
@@ -400,9 +407,9 @@ def verify_ttest_stage(cfg, responses_csv, out_json):
     target = float(cfg["target_force"])
     out = {"replicates": sims.tolist(), "mean_n": float(sims.mean()), "target_n": target,
            "relative_error_percent": relative_error_percent(target, float(sims.mean())),
-           "one_sample": one_sample_ttest(sims, target).to_dict()}
+           "one_sample": one_sample_ttest(sims, target, confidence=1.0 - alpha_of(cfg)).to_dict()}
     phys = cfg["verify"].get("physical_csv")
     if phys:
         measured = pd.read_csv(phys).iloc[:, 0].to_numpy(float)
-        out["independent"] = independent_ttest(sims, measured).to_dict()
+        out["independent"] = independent_ttest(sims, measured, confidence=1.0 - alpha_of(cfg)).to_dict()
     atomic_write_json(out_json, out)

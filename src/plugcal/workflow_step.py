@@ -121,7 +121,7 @@ def step(smk):
         elif name == "fit_bbd":
             p.fit_bbd_stage(cfg, i.best, i.responses, o[0])
         elif name == "optimise":
-            p.optimise_stage(cfg, i.best, i.responses, o.optimum, o.contour)
+            p.optimise_stage(cfg, i.model, o.optimum, o.contour)
         elif name == "verify_design":
             p.verify_design(cfg, i.optimum, o.design, Path(o.points[0]).parent)
         elif name == "verify_ttest":

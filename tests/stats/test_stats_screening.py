@@ -64,8 +64,8 @@ def test_pred_r2_is_leave_one_out(paper):
         m = np.arange(16) != i
         b = np.linalg.lstsq(X[m], y[m], rcond=None)[0]
         press += (y[i] - X[i] @ b) ** 2
-    assert r.summary["PRESS"] == pytest.approx(press)
-    assert r.summary["R-sq(pred)"] == pytest.approx(1 - press / np.sum((y - y.mean()) ** 2))
+    assert r.fit_statistics["PRESS"] == pytest.approx(press)
+    assert r.fit_statistics["R-sq(pred)"] == pytest.approx(1 - press / np.sum((y - y.mean()) ** 2))
 
 
 def test_statsmodels_agrees(paper):
@@ -77,7 +77,7 @@ def test_statsmodels_agrees(paper):
     r = screening_anova(paper.screening_runs(), list(COLUMNS), "F", levels=paper.screening_levels())
     assert np.allclose(r.coefficients["Coef"], m.params) and np.allclose(r.coefficients["SE Coef"], m.bse)
     assert np.allclose(r.coefficients["P-Value"], m.pvalues)
-    assert r.summary["R-sq(adj)"] == pytest.approx(m.rsquared_adj)
+    assert r.fit_statistics["R-sq(adj)"] == pytest.approx(m.rsquared_adj)
 
 
 def test_screening_rejects_bad_input(injection_molding):

@@ -131,8 +131,6 @@ rule fit_bbd:
 
 rule optimise:
     input:
-        best="results/ascent/best.json",
-        responses="results/bbd/responses.csv",
         model="results/bbd/model.json",
     output:
         optimum=report("results/optimum/optimum.json", caption="../report/optimum.rst", category="Optimum"),
@@ -141,7 +139,7 @@ rule optimise:
         "logs/optimise.log",
     params:
         step="optimise",
-        cfg=cfg_slice("optimise", "target_force", "seed", "screening"),
+        cfg=cfg_slice("optimise", "target_force", "seed"),
     message:
         "Stage optimum: desirability optimisation to the target force"
     conda:
@@ -178,7 +176,7 @@ rule verify_ttest:
         "logs/verify_ttest.log",
     params:
         step="verify_ttest",
-        cfg=cfg_slice("target_force", "verify"),
+        cfg=cfg_slice("target_force", "verify", "screening"),
     message:
         "Stage verify: one-sample t-test"
     conda:

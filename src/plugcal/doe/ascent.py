@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import PlugcalError
+from ..summary import text_summary
 from .coding import FactorLevels
 
 MODES = ("fixed_increment", "proportional")
@@ -110,6 +111,13 @@ class AscentPath:
             "textbook_ratio": self.textbook_ratio,
             "notes": self.notes,
         }
+
+    def summary(self) -> str:
+        """The path as text: its mode, direction, increments and steps (natural units)."""
+        items = {"mode": self.mode, "sense": "ascent (+1)" if self.sense > 0 else "descent (-1)",
+                 "moving": self.moving, "increment per step (SI)": self.increment,
+                 "textbook ratio": self.textbook_ratio}
+        return text_summary("Steepest-ascent path", items, [("Steps", self.steps)], notes=self.notes)
 
 
 def steepest_ascent_path(
@@ -285,6 +293,18 @@ class BestStep:
             "table": self.table.to_dict(orient="records"),
         }
 
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "BestStep":
+        """Rebuild the selection from :meth:`to_dict` output (``best`` of ``results/ascent/best.json``)."""
+        return cls(table=pd.DataFrame(d["table"]), best=int(d["best"]),
+                   best_relative_error_percent=float(d["best_relative_error_percent"]), target=float(d["target"]))
+
+    def summary(self) -> str:
+        """The selection as text: each step's response and relative error (Eq. 1)."""
+        items = {"target": self.target, "best step": self.best,
+                 "relative error at it [%]": self.best_relative_error_percent}
+        return text_summary("Best path step (paper Eq. 1)", items, [("Steps", self.table)])
+
 
 def best_step(responses: Sequence[float], target: float, steps: Sequence[int] | None = None) -> BestStep:
     """Pick the step with the smallest relative error to ``target`` (paper Eq. 1).
@@ -343,6 +363,22 @@ class BBDLevels:
             "adjusted": self.adjusted,
             "note": self.note,
         }
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "BBDLevels":
+        """Rebuild the levels from :meth:`to_dict` output (``bbd`` of ``results/ascent/best.json``)."""
+        return cls(levels=FactorLevels.from_dict(d["levels"]), best_step=int(d["best_step"]),
+                   low_step=int(d["low_step"]), center_step=int(d["center_step"]), high_step=int(d["high_step"]),
+                   adjusted=bool(d["adjusted"]), note=d["note"])
+
+    def summary(self) -> str:
+        """The levels as text: the path steps they come from and each factor's -1/0/+1 (SI)."""
+        lv = self.levels
+        table = pd.DataFrame({"factor": list(lv.names), "low (-1)": lv.low, "centre (0)": lv.center,
+                              "high (+1)": lv.high})
+        items = {"best step": self.best_step, "steps -1/0/+1": (self.low_step, self.center_step, self.high_step),
+                 "adjusted": self.adjusted}
+        return text_summary("Box-Behnken levels from the path", items, [("Levels (SI)", table)], notes=[self.note])
 
 
 def bbd_levels_from_path(path: AscentPath, best: int, edge: str = "shift") -> BBDLevels:

@@ -151,9 +151,8 @@ def _time_step_row(spec, used, restarts) -> dict:
 
 def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
-    from ..doe.coding import FactorLevels
     from ..stats.paper import load_paper_tables, paper_optimum_point
-    from ..stats.quadratic import fit_quadratic
+    from ..stats.quadratic import QuadraticResult
     from . import figures
 
     paper = load_paper_tables()
@@ -171,10 +170,11 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     model = read_json(inputs["model"])
     chosen = opt["chosen"]["natural"]
     one = tt["one_sample"]
-    verdict = "does not reject" if one["sig_two_tailed"] > 0.05 else "rejects"
+    alpha = float(cfg["screening"]["alpha"])  # the workflow's one significance level
+    verdict = "does not reject" if one["sig_two_tailed"] > alpha else "rejects"
     page.note(f"Verification mean {tt['mean_n']:.3f} N against the target {target:.3f} N "
               f"(relative error {tt['relative_error_percent']:.2f} %); the one-sample t-test "
-              f"{verdict} equality at α = 0.05 (p = {one['sig_two_tailed']:.3f}).")
+              f"{verdict} equality at α = {alpha:g} (p = {one['sig_two_tailed']:.3f}).")
 
     # ---------------------------------------------------------------- summary
     sec = page.section("Calibrated parameters")
@@ -301,8 +301,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     sec.pre("Coded:  " + model["coded_equation"]["text"] + "\nActual: " + (model["actual_equation"] or {}).get("text", ""))
     if model.get("notes"):
         sec.note(" ".join(model["notes"]))
-    lvl = FactorLevels.from_dict(lv)
-    fit = fit_quadratic(bbd, list(lv["names"]), "max_force_n", levels=lvl)
+    fit = QuadraticResult.from_dict(model)  # the model fit_bbd wrote, not a second fit
     scale, units = surface_axes(lv["names"])
     for label, png in figures.response_surfaces(fit, display_scale=scale, units=units, kind="surface"):
         sec.figure(png, caption=f"Response surface {label} (Fig. 4 analogue).", width="32%")

@@ -19,7 +19,7 @@ def screening_page(result, title: str = "Screening analysis") -> str:
     sec.table(result.anova, caption="Analysis of Variance", formats={"P-Value": ".4f", "F-Value": ".2f"})
     sec = page.section("Coded Coefficients")
     sec.table(result.coefficients, caption="Coded Coefficients (Effect = 2 x Coef)", formats={"P-Value": ".4f", "T-Value": ".2f"})
-    s = result.summary
+    s = result.fit_statistics
     sec.table(pd.DataFrame([s]), caption="Model Summary (fractions; Minitab prints x100 %)")
     sec.text("Significant at alpha: " + (", ".join(result.significant) or "none") + ". Ranking by |T|: " + ", ".join(result.ranking) + ".")
     coef = result.coefficients.iloc[1:]

@@ -73,6 +73,32 @@ class OLSFit:
         x0 = np.asarray(x0, float)
         return float(x0 @ self.cov_unscaled @ x0)
 
+    @classmethod
+    def from_solution(cls, X, y, terms: Sequence[str], beta, cov_unscaled) -> "OLSFit":
+        """The fit with the given coefficients and (X'X)^-1, every other field derived.
+
+        :func:`fit_ols` solves for ``beta`` and ``cov_unscaled`` and ends here;
+        :meth:`~plugcal.stats.quadratic.QuadraticResult.from_dict` rebuilds a stored model
+        here from them, with the same arithmetic, so that a loaded model predicts to the
+        last digit as the fitted one did, without fitting again.
+        """
+        X = np.asarray(X, float)
+        y = np.asarray(y, float)
+        beta = np.asarray(beta, float)
+        cov = np.asarray(cov_unscaled, float)
+        n, p = X.shape
+        sst = float(np.sum((y - y.mean()) ** 2))
+        fitted = X @ beta
+        resid = y - fitted
+        sse = float(resid @ resid)
+        df_resid = n - p
+        mse = sse / df_resid
+        leverage = np.einsum("ij,jk,ik->i", X, cov, X)
+        return cls(
+            X=X, y=y, terms=list(terms), beta=beta, fitted=fitted, resid=resid, n=n, p=p,
+            df_resid=df_resid, sse=sse, mse=mse, sst=sst, cov_unscaled=cov, leverage=leverage,
+        )
+
 
 def _dependent_columns(X: np.ndarray, terms: Sequence[str]) -> str:
     """Describe the first column that is (numerically) a combination of earlier ones."""
@@ -117,16 +143,7 @@ def fit_ols(X, y, terms: Sequence[str]) -> OLSFit:
         raise PlugcalError("the response is constant: nothing to analyse")
     cov = np.linalg.inv(X.T @ X)
     beta = cov @ (X.T @ y)
-    fitted = X @ beta
-    resid = y - fitted
-    sse = float(resid @ resid)
-    df_resid = n - p
-    mse = sse / df_resid
-    leverage = np.einsum("ij,jk,ik->i", X, cov, X)
-    return OLSFit(
-        X=X, y=y, terms=terms, beta=beta, fitted=fitted, resid=resid, n=n, p=p,
-        df_resid=df_resid, sse=sse, mse=mse, sst=sst, cov_unscaled=cov, leverage=leverage,
-    )
+    return OLSFit.from_solution(X, y, terms, beta, cov)
 
 
 def pure_error(points, y) -> tuple[float, int, int]:

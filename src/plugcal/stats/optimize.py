@@ -26,6 +26,7 @@ import pandas as pd
 from scipy import optimize
 
 from ..errors import PlugcalError
+from ..summary import text_summary
 from .quadratic import QuadraticResult
 
 RULES = ("center", "nearest_to", "first")
@@ -97,6 +98,34 @@ class OptimizationResult:
             "level_set_total_points": len(self.level_set),
             "notes": self.notes,
         }
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "OptimizationResult":
+        """Rebuild the result from :meth:`to_dict` output (e.g. ``results/optimum/optimum.json``).
+
+        The level set is the one stored: :meth:`to_dict` keeps its first 200 points by
+        default (``level_set_total_points`` says how many there were).
+        """
+        if d.get("goal") != "target":
+            raise PlugcalError(f"not a target optimisation (goal {d.get('goal')!r})")
+        return cls(target=float(d["target"]), low=float(d["low"]), high=float(d["high"]),
+                   solutions=pd.DataFrame(d["solutions"]), level_set=pd.DataFrame(d["level_set"]),
+                   chosen=dict(d["chosen"]), prediction=dict(d["prediction"]), seed=int(d["seed"]),
+                   n_starts=int(d["n_starts"]), notes=list(d["notes"]))
+
+    def summary(self) -> str:
+        """The optimisation as text: the chosen point, its prediction and the ranked solutions."""
+        ch, pr = self.chosen, self.prediction
+        items = {"target": self.target, "desirability limits": (self.low, self.high), "rule": ch["rule"],
+                 "seed": self.seed, "starts": self.n_starts, "level-set points": len(self.level_set),
+                 "chosen (coded)": ch["coded"]}
+        if ch.get("natural"):
+            items["chosen (natural, SI)"] = ch["natural"]
+        items.update({"predicted": ch["predicted"], "desirability": ch["desirability"],
+                      f"{100 * (1 - pr['alpha']):g}% CI": (pr["ci_low"], pr["ci_high"]),
+                      f"{100 * (1 - pr['alpha']):g}% PI": (pr["pi_low"], pr["pi_high"])})
+        return text_summary("Optimisation to a target (desirability)", items,
+                            [("Ranked solutions (first 10)", self.solutions.head(10))], notes=self.notes)
 
 
 def level_set_points(model: QuadraticResult, target: float, n_grid: int = 11, bounds: float = 1.0) -> np.ndarray:

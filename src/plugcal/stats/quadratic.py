@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -19,6 +19,7 @@ from scipy import stats
 
 from ..doe.coding import FactorLevels
 from ..errors import PlugcalError
+from ..summary import text_summary
 from .equations import coefficients_table, evaluate, expand_to_actual, format_equation, term_label
 from .ols import OLSFit, fit_ols, pure_error, vif
 
@@ -174,7 +175,60 @@ class QuadraticResult:
             "actual_equation": self.actual_equation,
             "levels": None if self.levels is None else self.levels.to_dict(),
             "notes": self.notes,
+            # what from_dict needs to predict, give intervals and start an optimiser as the
+            # fitted object did: the coded design points, the responses, b and (X'X)^-1
+            "data": {"coded": self.data_coded, "response": self.fit.y},
+            "fit": {"beta": self.fit.beta, "cov_unscaled": self.fit.cov_unscaled},
         }
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "QuadraticResult":
+        """Rebuild a fitted model from :meth:`to_dict` output (e.g. ``results/bbd/model.json``).
+
+        Nothing is fitted again: the coefficients and (X'X)^-1 are the stored ones, and the
+        residuals, mean square and leverages are derived from them with the arithmetic of
+        :func:`fit_quadratic` (:meth:`OLSFit.from_solution`), so the loaded model predicts,
+        gives intervals and optimises to the last digit as the fitted one.
+
+        Raises
+        ------
+        PlugcalError
+            If ``d`` is not an ``rsm`` analysis or lacks the ``data``/``fit`` sections
+            (written by plugcal before models round-tripped).
+        """
+        if d.get("analysis") != "rsm":
+            raise PlugcalError(f"not a response-surface model (analysis {d.get('analysis')!r})")
+        missing = [k for k in ("data", "fit") if k not in d]
+        if missing:
+            raise PlugcalError(f"the model has no {' or '.join(missing)} section: it was written before "
+                               "models round-tripped; fit it again (snakemake -R fit_bbd)")
+        factors = list(d["factors"])
+        order = d["model"]
+        exps = model_exponents(len(factors), order)
+        terms = [term_label(e, factors) for e in exps]
+        x = np.asarray(d["data"]["coded"], float).reshape(-1, len(factors))
+        fit = OLSFit.from_solution(model_matrix(x, exps), d["data"]["response"], terms, d["fit"]["beta"],
+                                   d["fit"]["cov_unscaled"])
+        return cls(
+            factors=factors, response=d["response"], order=order, exponents=exps, terms=terms, n=int(d["n_runs"]),
+            anova=pd.DataFrame(d["anova"], columns=ANOVA_COLUMNS),
+            coefficients=pd.DataFrame(d["coefficients"]), fit_statistics=dict(d["fit_statistics"]),
+            coded_equation=d["coded_equation"], actual_equation=d["actual_equation"],
+            levels=None if d.get("levels") is None else FactorLevels.from_dict(d["levels"]),
+            alpha=float(d["alpha"]), notes=list(d["notes"]), fit=fit, data_coded=x,
+        )
+
+    def summary(self) -> str:
+        """The fit as text (Design-Expert's ANOVA, fit statistics, coefficients, equations)."""
+        items = {"response": self.response, "model": self.order, "runs": self.n, "alpha": self.alpha,
+                 "factors": self.factors, "coding": "coded, Type III partial SS"}
+        items.update(self.fit_statistics)
+        eqs = [f"coded: {self.coded_equation['text']}"]
+        if self.actual_equation:
+            eqs.append(f"actual (SI): {self.actual_equation['text']}")
+        return text_summary("Response-surface model", items,
+                            [("ANOVA", self.anova), ("Coefficients (coded factors)", self.coefficients)],
+                            notes=eqs + list(self.notes))
 
 
 def fit_quadratic(

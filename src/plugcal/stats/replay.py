@@ -146,7 +146,7 @@ def _screening(T, audit: Audit, findings: list[str]):
     hs = sorted(f for f in factors if res.anova.set_index("Source").loc[f, "P-Value"] < 0.01)
     audit.text("Table 4", "extremely significant factors (p < 0.01)", ", ".join(sorted(T.published["screening"]["highly_significant"])), ", ".join(hs),
                hs == sorted(T.published["screening"]["highly_significant"]))
-    for term, s in res.summary.items():
+    for term, s in res.fit_statistics.items():
         audit.derived("Table 4", f"model summary {term} (not printed)", s, "Minitab's Model Summary, not reported in the paper")
     return res, lv
 

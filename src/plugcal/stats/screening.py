@@ -10,7 +10,7 @@ replicated runs, the Error row is split into Lack-of-Fit and Pure Error as Minit
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -18,6 +18,7 @@ from scipy import stats
 
 from ..doe.coding import FactorLevels
 from ..errors import PlugcalError
+from ..summary import text_summary
 from .equations import coefficients_table, expand_to_actual, format_equation
 from .ols import fit_ols, pure_error, vif
 
@@ -42,9 +43,9 @@ class ScreeningResult:
         Pure Error], Total.
     coefficients : DataFrame
         Columns :data:`COEF_COLUMNS` plus ``Significant``; first row ``Constant``.
-    summary : dict
-        ``S``, ``R-sq``, ``R-sq(adj)``, ``R-sq(pred)`` (fractions, Minitab prints x100 %),
-        ``PRESS``.
+    fit_statistics : dict
+        Minitab's Model Summary: ``S``, ``R-sq``, ``R-sq(adj)``, ``R-sq(pred)`` (fractions,
+        Minitab prints x100 %), ``PRESS``.
     df_error : int
     t_critical : float
         t(1 - alpha/2, df_error): the Pareto reference line.
@@ -66,7 +67,7 @@ class ScreeningResult:
     alpha: float
     anova: pd.DataFrame = field(repr=False)
     coefficients: pd.DataFrame = field(repr=False)
-    summary: dict
+    fit_statistics: dict
     df_error: int
     t_critical: float
     significant: list[str]
@@ -91,7 +92,7 @@ class ScreeningResult:
             "alpha": self.alpha,
             "anova": self.anova.to_dict(orient="records"),
             "coefficients": self.coefficients.to_dict(orient="records"),
-            "fit_statistics": self.summary,
+            "fit_statistics": self.fit_statistics,
             "df_error": self.df_error,
             "t_critical": self.t_critical,
             "significant": self.significant,
@@ -101,6 +102,32 @@ class ScreeningResult:
             "levels": None if self.levels is None else self.levels.to_dict(),
             "notes": self.notes,
         }
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "ScreeningResult":
+        """Rebuild the analysis from :meth:`to_dict` output (e.g. ``results/screening/anova.json``)."""
+        if d.get("analysis") != "screening":
+            raise PlugcalError(f"not a screening analysis (analysis {d.get('analysis')!r})")
+        return cls(
+            factors=list(d["factors"]), terms=list(d["terms"]), response=d["response"], n=int(d["n_runs"]),
+            alpha=float(d["alpha"]), anova=pd.DataFrame(d["anova"]), coefficients=pd.DataFrame(d["coefficients"]),
+            fit_statistics=dict(d["fit_statistics"]), df_error=int(d["df_error"]), t_critical=float(d["t_critical"]),
+            significant=list(d["significant"]), ranking=list(d["ranking"]), coded_equation=d["coded_equation"],
+            uncoded_equation=d["actual_equation"],
+            levels=None if d.get("levels") is None else FactorLevels.from_dict(d["levels"]), notes=list(d["notes"]),
+        )
+
+    def summary(self) -> str:
+        """The analysis as text (Minitab's ANOVA, coded coefficients and model summary)."""
+        items = {"response": self.response, "runs": self.n, "alpha": self.alpha, "df error": self.df_error,
+                 "t critical": self.t_critical, "significant": self.significant or "none", "ranking by |T|": self.ranking}
+        items.update(self.fit_statistics)
+        eqs = [f"coded: {self.coded_equation['text']}"]
+        if self.uncoded_equation:
+            eqs.append(f"uncoded (SI): {self.uncoded_equation['text']}")
+        return text_summary("Screening analysis (main effects)", items,
+                            [("Analysis of Variance", self.anova), ("Coded Coefficients", self.coefficients)],
+                            notes=eqs + list(self.notes))
 
 
 def _interaction_exps(term: str, factors: Sequence[str]) -> tuple[int, ...]:
@@ -235,7 +262,7 @@ def screening_anova(
         uncoded_eq = {"text": format_equation(actual, factors, response), "coefficients": coefficients_table(actual, factors)}
     return ScreeningResult(
         factors=factors, terms=terms, response=response, n=n, alpha=float(alpha), anova=anova,
-        coefficients=coef, summary=summary, df_error=df_e, t_critical=t_crit,
+        coefficients=coef, fit_statistics=summary, df_error=df_e, t_critical=t_crit,
         significant=significant, ranking=ranking, coded_equation=coded_eq,
         uncoded_equation=uncoded_eq, levels=None if levels is None else levels.subset(factors), notes=notes,
     )

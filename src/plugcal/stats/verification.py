@@ -8,15 +8,17 @@ median), then the "Equal variances assumed" (pooled) and "not assumed" (Welch) r
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
-from typing import Sequence
+from dataclasses import asdict, dataclass, fields
+from typing import Mapping, Sequence
 
 import numpy as np
+import pandas as pd
 from scipy import stats
 
 # Eq. (1) is defined with the best-step rule it serves first (doe sits below stats)
 from ..doe.ascent import relative_error_percent
 from ..errors import PlugcalError
+from ..summary import text_summary
 
 
 def _sample(values, what: str, min_n: int = 2) -> np.ndarray:
@@ -62,6 +64,16 @@ class OneSampleTTest:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "OneSampleTTest":
+        """Rebuild the test from :meth:`to_dict` output (``one_sample`` of ``results/verify/ttest.json``)."""
+        return cls(**{f.name: d[f.name] for f in fields(cls)})
+
+    def summary(self) -> str:
+        """The test as text, in SPSS's One-Sample Statistics and One-Sample Test fields."""
+        items = {f.name: getattr(self, f.name) for f in fields(self)}
+        return text_summary(f"One-sample t-test against {self.test_value:g}", items)
 
 
 def one_sample_ttest(values: Sequence[float], test_value: float, confidence: float = 0.95) -> OneSampleTTest:
@@ -133,6 +145,19 @@ class IndependentTTest:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "IndependentTTest":
+        """Rebuild the test from :meth:`to_dict` output (``independent`` of ``ttest.json``)."""
+        rows = {"equal_variances_assumed", "equal_variances_not_assumed"}
+        return cls(**{f.name: TTestRow(**d[f.name]) if f.name in rows else d[f.name] for f in fields(cls)})
+
+    def summary(self) -> str:
+        """The test as text: group statistics, Levene's test and SPSS's two t-test rows."""
+        items = {f.name: getattr(self, f.name) for f in fields(self) if not isinstance(getattr(self, f.name), TTestRow)}
+        rows = pd.DataFrame([asdict(self.equal_variances_assumed), asdict(self.equal_variances_not_assumed)])
+        return text_summary("Independent-samples t-test (simulations vs physical)", items,
+                            [("t-test for Equality of Means", rows)])
 
 
 def independent_ttest(sim: Sequence[float], phys: Sequence[float], confidence: float = 0.95) -> IndependentTTest:
@@ -221,6 +246,23 @@ class VerificationResult:
             "independent": None if self.independent is None else self.independent.to_dict(),
             "notes": self.notes,
         }
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "VerificationResult":
+        """Rebuild the result from :meth:`to_dict` output."""
+        return cls(reference=float(d["reference"]), simulated_mean=float(d["simulated_mean"]),
+                   relative_error_percent=float(d["relative_error_percent"]),
+                   one_sample=None if d["one_sample"] is None else OneSampleTTest.from_dict(d["one_sample"]),
+                   independent=None if d["independent"] is None else IndependentTTest.from_dict(d["independent"]),
+                   notes=list(d["notes"]))
+
+    def summary(self) -> str:
+        """The verification as text: the relative error (Eq. 1) and the tests' summaries."""
+        items = {"reference": self.reference, "simulated mean": self.simulated_mean,
+                 "relative error [%]": self.relative_error_percent}
+        parts = [text_summary("Verification", items, notes=self.notes)]
+        parts += [t.summary() for t in (self.one_sample, self.independent) if t is not None]
+        return "\n".join(parts)
 
 
 def verify(simulated: Sequence[float], reference: float | None = None, physical: Sequence[float] | None = None,
