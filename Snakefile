@@ -13,6 +13,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/stages.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/parity.smk"
 
 
 rule all:
@@ -46,6 +47,11 @@ rule verify:
 rule paper_optimum:
     input:
         "results/paper_optimum/runs/001",
+
+
+rule paper_points:
+    input:
+        "reports/paper_points.html",
 
 
 rule report:

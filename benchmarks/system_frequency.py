@@ -44,7 +44,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from paper_block import design_point, puncture  # noqa: E402
 
-from plugcal.dem.bond import P_SIGC, P_TAUC, P_ZETA  # noqa: E402
+from plugcal.dem.bond import BOND_LOAD_ROWS, P_SIGC, P_TAUC, P_ZETA  # noqa: E402
 from plugcal.dem.engine import T_DAMP, T_MUR, T_MUS  # noqa: E402
 from plugcal.io import read_yaml  # noqa: E402
 
@@ -79,7 +79,8 @@ def _loads(c, u_lin, u_rot, eps, nbonds):
     c._omg = eps * u_rot
     c._psh = np.zeros((len(c._pi), 3))
     c._csh = np.zeros((len(c._cp), 3))
-    c._bstate = np.zeros_like(c._bstate)
+    c._bstate = c._bstate.copy()
+    c._bstate[:BOND_LOAD_ROWS] = 0.0       # zero loads; the separation cutoffs stay
     c._info[:] = 0
     _, _, w2 = c._force_pass(nbonds, dt=1.0)
     return c._frc.copy(), c._trq.copy(), w2

@@ -26,6 +26,8 @@ from .stats.paper import paper_optimum_point  # noqa: F401
 RESPONSE = "max_force_n"
 #: the one DEM run at the paper's own calibrated parameters, for the comparison
 PAPER_OPTIMUM_STAGE = "paper_optimum"
+#: our DEM at every published EDEM point of the paper (Tables 3, 5, 7), for the comparison
+PAPER_POINTS_STAGE = "paper_points"
 
 
 # ---------------------------------------------------------------- config helpers
@@ -68,6 +70,8 @@ def n_runs(cfg, stage: str) -> int:
         return int(cfg["verify"]["replicates"])
     if stage == PAPER_OPTIMUM_STAGE:
         return 1
+    if stage == PAPER_POINTS_STAGE:
+        return int(paper_points_table()["point_run"].max())
     raise PlugcalError(f"unknown stage {stage!r}")
 
 
@@ -99,6 +103,59 @@ def _finish_design(design: pd.DataFrame, cfg, out_csv, points_dir):
 def screening_design(cfg, out_csv):
     """Write the screening design table (see :func:`screening_table`)."""
     atomic_write_csv(out_csv, screening_table(cfg))
+
+
+def paper_points_table(paper=None) -> pd.DataFrame:
+    """The paper's 39 published EDEM points (:meth:`PaperTables.design_points`, SI) with
+    ``point_run``: the DEM run of stage ``paper_points`` that computes each. Identical
+    points (Table 7's five centre runs and Table 5's step 5) share one run: a DEM run on
+    one specimen is deterministic."""
+    if paper is None:
+        from .stats.paper import load_paper_tables
+
+        paper = load_paper_tables()
+    pts = paper.design_points()
+    key = pts[["X1", "X2", "X3", "X4", "X5", "X6"]].apply(tuple, axis=1)
+    first = {k: n for n, k in enumerate(dict.fromkeys(key), start=1)}
+    pts["point_run"] = [first[k] for k in key]
+    return pts
+
+
+def paper_point(cfg, run: int, paper=None) -> dict:
+    """Bond parameters (SI, by parameter key) of run ``run`` of stage ``paper_points``.
+
+    Raises
+    ------
+    PlugcalError
+        If the config's factors are not the paper's X1–X6, or there is no such run.
+    """
+    pts = paper_points_table(paper)
+    row = pts[pts["point_run"] == int(run)]
+    if row.empty:
+        raise PlugcalError(f"paper_points has no run {run} (1..{pts['point_run'].max()})")
+    names = {f["name"]: f["key"] for f in factor_table(cfg)}
+    if set(names) != {"X1", "X2", "X3", "X4", "X5", "X6"}:
+        raise PlugcalError("paper_points needs the paper's factors X1-X6 in the config")
+    return {key: float(row.iloc[0][name]) for name, key in names.items()}
+
+
+def collect_paper_points(run_dirs, out_csv, out_json, alpha=0.05):
+    """``paper_points.csv`` (:data:`plugcal.stats.parity.POINT_COLUMNS`, one row per
+    published point) and the agreement summary ``paper_points.json``."""
+    from .stats.parity import POINT_COLUMNS, parity_summary
+
+    pts = paper_points_table()
+    results = [read_json(Path(d) / "result.json") for d in run_dirs]
+    if len(results) != pts["point_run"].max():
+        raise PlugcalError(f"paper_points: {pts['point_run'].max()} runs expected, "
+                           f"{len(results)} given")
+    for col, key in (("ours_n", "max_force_n"), ("bonds_formed", "bonds_formed"),
+                     ("bonds_broken_at_max", "bonds_broken_at_max"),
+                     ("lost_particles", "lost_particles"), ("particles", "particles")):
+        pts[col] = [results[k - 1][key] for k in pts["point_run"]]
+    summary = parity_summary(pts, alpha=alpha)
+    atomic_write_csv(out_csv, pts[POINT_COLUMNS + ["particles", "point_run"]])
+    atomic_write_json(out_json, summary)
 
 
 def point_of(design: pd.DataFrame, cfg, run: int) -> dict:
@@ -303,6 +360,8 @@ def dem_job_priority(cfg, stage: str, run: int, point: dict | None = None) -> fl
     """
     if stage == PAPER_OPTIMUM_STAGE:
         return 0.5
+    if stage == PAPER_POINTS_STAGE:
+        return 0.25       # a comparison nothing in the calibration waits for
     if stage == "screening":
         return 1.0 + (point["contact_radius"] / 1e-3) ** 3 * point["bond_radius"] / 1e-3
     if stage == "ascent":

@@ -126,6 +126,15 @@ def step(smk):
             p.verify_design(cfg, i.optimum, o.design, Path(o.points[0]).parent)
         elif name == "verify_ttest":
             p.verify_ttest_stage(cfg, i.responses, o[0])
+        elif name == "render_paper_points":
+            from .report.parity import render_paper_points_page
+            from .specimen.puncture import SWITCHES
+
+            switches = {k: v for k, v in cfg.get("puncture", {}).items() if k in SWITCHES}
+            render_paper_points_page(i.csv, i.summary, o[0], switches=switches)
+        elif name == "collect_paper_points":
+            p.collect_paper_points(list(i.runs), o.csv, o.summary,
+                                   alpha=float(cfg["screening"]["alpha"]))
         elif name == "paper_replay":
             from .report.replay import replay_paper
 

@@ -13,14 +13,15 @@ import numpy as np
 import pytest
 
 from plugcal.dem import BondModel, Simulation
-from plugcal.dem.bond import (P_AREA, P_KB, P_KN, P_KT, P_KTW, P_MODE, P_POLAR, P_RB, P_SIGC,
-                              P_TAUC, P_ZETA, bond_arrays, bond_forces, bond_parameters,
-                              compact_bonds)
+from plugcal.dem.bond import (P_AREA, P_CONTACT_VELOCITY, P_KB, P_KN, P_KT, P_KTW, P_MODE,
+                              P_MOMENTS, P_POLAR, P_RB, P_SIGC, P_TAUC, P_ZETA, bond_arrays,
+                              bond_forces, bond_parameters, compact_bonds)
 from plugcal.dem.model import Options
 from plugcal.errors import PlugcalError
 
 
-def reference_bond(p, state, xi, xj, vi, vj, wi, wj, ri, rj, mi_inv, mj_inv, ii_inv, ij_inv, dt):
+def reference_bond(p, state, xi, xj, vi, vj, wi, wj, ri, rj, mi_inv, mj_inv, ii_inv, ij_inv, dt,
+                   cut2=math.inf):
     """One bond, one step, written out as the module docstring states it.
 
     Returns ``(intact, new_state, force_on_j, torque_on_j, torque_on_i)``.
@@ -29,10 +30,15 @@ def reference_bond(p, state, xi, xj, vi, vj, wi, wj, ri, rj, mi_inv, mj_inv, ii_
         return False, np.zeros(8), np.zeros(3), np.zeros(3), np.zeros(3)
     r = xj - xi
     d = np.linalg.norm(r)
+    if d * d > cut2:                                  # the contact spheres have separated
+        return False, np.zeros(8), np.zeros(3), np.zeros(3), np.zeros(3)
     n = r / d
     li = d * ri / (ri + rj)
     lj = d - li
-    vrel = (vj - lj * np.cross(wj, n)) - (vi + li * np.cross(wi, n))
+    if p[P_CONTACT_VELOCITY] > 0.5:
+        vrel = (vj - lj * np.cross(wj, n)) - (vi + li * np.cross(wi, n))
+    else:                                             # legacy API sample: the centres
+        vrel = vj - vi
     vn = vrel @ n
     vt = vrel - vn * n
     wrel = wj - wi
@@ -43,10 +49,14 @@ def reference_bond(p, state, xi, xj, vi, vj, wi, wj, ri, rj, mi_inv, mj_inv, ii_
     h = r - 0.5 * dt * (vj - vi)                     # time-centred axis for the normal rate
     fn = state[0] - p[P_KN] * ((vj - vi) @ h / np.linalg.norm(h)) * dt
     mn = state[4] - p[P_KTW] * wn * dt
-    sig_n = abs(fn) / p[P_AREA] if p[P_MODE] > 0.5 else -fn / p[P_AREA]
-    sigma = sig_n + 2.0 * np.linalg.norm(mt) * p[P_RB] / p[P_POLAR]
+    bending = 2.0 * np.linalg.norm(mt) * p[P_RB] / p[P_POLAR]
     tau = np.linalg.norm(ft) / p[P_AREA] + abs(mn) * p[P_RB] / p[P_POLAR]
-    if sigma >= p[P_SIGC] or tau >= p[P_TAUC]:
+    if p[P_MODE] > 1.5:                               # legacy: |-|Fn|/A + bending| >= sigma_c
+        normal_breaks = abs(-abs(fn) / p[P_AREA] + bending) >= p[P_SIGC]
+    else:
+        sig_n = abs(fn) / p[P_AREA] if p[P_MODE] > 0.5 else -fn / p[P_AREA]
+        normal_breaks = sig_n + bending >= p[P_SIGC]
+    if normal_breaks or tau >= p[P_TAUC]:
         return False, np.zeros(8), np.zeros(3), np.zeros(3), np.zeros(3)
     new_state = np.concatenate([[fn], ft, [mn], mt])
     zeta = p[P_ZETA]
@@ -57,7 +67,7 @@ def reference_bond(p, state, xi, xj, vi, vj, wi, wj, ri, rj, mi_inv, mj_inv, ii_
         mn = mn - 2 * zeta * math.sqrt(js * p[P_KTW]) * wn
         mt = mt - 2 * zeta * math.sqrt(js * p[P_KB]) * wt
     f = fn * n + ft
-    m = mn * n + mt
+    m = mn * n + mt if p[P_MOMENTS] > 0.5 else np.zeros(3)   # legacy: moments not applied
     nf = np.cross(n, ft)
     return True, new_state, f, m - lj * nf, -m - li * nf
 
@@ -76,16 +86,27 @@ def _random_network(rng, n=40, nb=300):
     return pos, bi, bj, rad, invm, invI
 
 
-@pytest.mark.parametrize("mode,zeta", [(0, 0.0), (1, 0.0), (0, 0.4)])
-def test_kernel_matches_the_one_bond_reference(mode, zeta):
+@pytest.mark.parametrize("mode,zeta,moments,cpv,cut", [
+    (0, 0.0, True, True, False), (1, 0.0, True, True, False), (0, 0.4, True, True, False),
+    # the legacy EDEM API sample's switches, one at a time and together
+    (2, 0.0, True, True, False), (0, 0.0, False, True, False), (0, 0.0, True, False, False),
+    (0, 0.0, True, True, True), (2, 0.0, False, False, True)])
+def test_kernel_matches_the_one_bond_reference(mode, zeta, moments, cpv, cut):
     """Over 30 steps of random motion (loads build up, a part of the bonds breaks) the
-    kernel's intact flags, stored loads and particle loads equal the reference's."""
+    kernel's intact flags, stored loads and particle loads equal the reference's, for
+    every breakage form, moment feedback, shear velocity and separation cutoff."""
     rng = np.random.default_rng(11 + mode + int(10 * zeta))
     pos, bi, bj, rad, invm, invI = _random_network(rng)
     n, nb = len(rad), len(bi)
     # strengths low enough for the random motion below to break a part of the bonds
-    p = bond_parameters(7.3e6, 6.775e6, 1.813e-3, 60.0, 60.0, mode, zeta)
-    state, work = bond_arrays(nb)
+    p = bond_parameters(7.3e6, 6.775e6, 1.813e-3, 60.0, 60.0, mode, zeta,
+                        apply_moments=moments, contact_point_velocity=cpv)
+    d0 = np.linalg.norm(pos[bj] - pos[bi], axis=1)
+    # a cutoff just above the formation distance of every other bond: the motion below
+    # separates a part of those
+    cut2 = np.where(np.arange(nb) % 2 == 0, (d0 * (1 + 2e-7)) ** 2, math.inf) if cut else None
+    state, work = bond_arrays(nb, cut2)
+    cut2 = np.full(nb, math.inf) if cut2 is None else cut2
     intact = np.ones(nb, np.bool_)
     a, c = bi[5], bj[5]                              # bonds broken before stay broken, without
     intact[((bi == a) & (bj == c)) | ((bi == c) & (bj == a))] = False   # load, even when
@@ -110,7 +131,7 @@ def test_kernel_matches_the_one_bond_reference(mode, zeta):
             i, j = bi[b], bj[b]
             ok, ref_state[b], f, tj, ti = reference_bond(
                 p, ref_state[b], pos[i], pos[j], vel[i], vel[j], omg[i], omg[j], rad[i], rad[j],
-                invm[i], invm[j], invI[i], invI[j], dt)
+                invm[i], invm[j], invI[i], invI[j], dt, cut2[b])
             if not ok:
                 ref_intact[b] = False
                 ref_broken += 1
@@ -121,7 +142,7 @@ def test_kernel_matches_the_one_bond_reference(mode, zeta):
             rt[i] += ti
         assert (intact == ref_intact).all()
         scale = np.abs(ref_state).max(axis=0)
-        np.testing.assert_allclose(state.T, ref_state, rtol=0, atol=1e-12 * scale.max())
+        np.testing.assert_allclose(state[:8].T, ref_state, rtol=0, atol=1e-12 * scale.max())
         np.testing.assert_allclose(frc, rf, rtol=0, atol=1e-12 * np.abs(rf).max())
         np.testing.assert_allclose(trq, rt, rtol=0, atol=1e-12 * np.abs(rt).max())
         pos = pos + dt * vel

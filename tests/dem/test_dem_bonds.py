@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from plugcal.dem import BondModel, Interaction, Material, Output, Particles, Scene, Simulation
 from plugcal.dem import verification as V
@@ -98,3 +99,73 @@ def test_bond_loads_are_equal_and_opposite():
         ang = trq.sum(0) + np.cross(pos, frc).sum(0)
         m_scale = np.abs(trq).max() + np.abs(np.cross(pos, frc)).max()
         assert np.abs(ang).max() <= 1e-12 * m_scale
+
+
+# --- EDEM semantics switches (docs/edem-parity.md) -----------------------------------------
+def _receding_pair(lifetime, strength=1e9):
+    """Two bonded particles (R 1 mm, contact radius 1.6 mm) formed 2.5 mm apart and
+    moving apart at 2 x 20 mm/s on a bond too soft to hold them (S_n = S_t = 1 N/m^3)."""
+    x = np.array([[-1.25e-3, 0, 0], [1.25e-3, 0, 0]])
+    v = np.array([[-0.02, 0, 0], [0.02, 0, 0]])
+    scene = Scene(materials=[BLOCK], interactions=[Interaction("block", "block", 0.2, 0.65, 0.43)],
+                  particles=Particles(x=x, r=1e-3, v=v, contact_radius=1.6e-3),
+                  bonds=BondModel(1.0, 1.0, strength, strength, 1.0e-3, lifetime=lifetime),
+                  gravity=(0, 0, 0), dt=1e-5, duration=0.03, output=Output(interval=0))
+    return Simulation(scene)
+
+
+def test_contact_lifetime_breaks_a_bond_when_the_contact_spheres_separate():
+    """``lifetime: contact`` (EDEM runs a contact model, bonds included, only while the
+    contact spheres overlap): the bond breaks, for good and counted, once the centre
+    distance passes R_ci + R_cj = 3.2 mm (after 0.7 mm / 40 mm/s = 17.5 ms); with
+    ``lifetime: stress`` the same unbreakable bond is still intact at 3.7 mm."""
+    from plugcal.dem.bond import CUT2
+
+    sim = _receding_pair("contact")
+    sim.form_bonds()
+    assert sim._bstate[CUT2, 0] == pytest.approx(3.2e-3**2, rel=1e-14)
+    sim.run(duration=0.0170)
+    assert sim.bonds_broken == 0
+    sim.run(duration=0.0010)
+    assert sim.bonds_broken == 1
+    sim.run()
+    assert sim.bonds_broken == 1 and not sim.bonds()[2].any()
+    d = np.linalg.norm(np.diff(sim.positions(), axis=0))
+    assert d > 3.6e-3
+    stress = _receding_pair("stress")
+    stress.form_bonds()
+    assert math.isinf(stress._bstate[CUT2, 0])
+    stress.run()
+    assert stress.bonds_broken == 0 and stress.bonds()[2].all()
+
+
+def test_formation_radius_fixes_the_network_whatever_the_contact_radius():
+    """``formation_radius`` bonds exactly the pairs closer than twice it (a brute-force
+    count over all pairs), for any contact radius; without it the contact radius decides."""
+    from plugcal.dem.bench import pack_scene
+
+    rng = np.random.default_rng(5)
+    g = np.stack(np.meshgrid(*[np.arange(5)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    x = 1e-3 + 2.05e-3 * g + rng.normal(0, 5e-5, g.shape)
+    d = np.linalg.norm(x[:, None] - x[None], axis=-1)[np.triu_indices(len(x), 1)]
+    counts = {}
+    for crad, fr in ((1.6e-3, None), (2.0e-3, None), (1.6e-3, 1.05e-3), (2.0e-3, 1.05e-3)):
+        xr = np.column_stack([x, np.full(len(x), 1e-3)])
+        scene = pack_scene(xr, 1e-5, bonds=BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3,
+                                                     formation_radius=fr),
+                           cone=False, box=(12e-3, 12e-3))
+        scene.particles.contact_radius[:] = crad
+        sim = Simulation(scene)
+        counts[crad, fr] = sim.form_bonds()
+        assert counts[crad, fr] == int((d < 2 * (crad if fr is None else fr)).sum())
+    assert counts[1.6e-3, 1.05e-3] == counts[2.0e-3, 1.05e-3] < counts[1.6e-3, None] < counts[2.0e-3, None]
+
+
+def test_unknown_bond_switch_names_the_allowed_values():
+    from plugcal.errors import PlugcalError
+
+    for key in ("lifetime", "moments", "shear_velocity"):
+        with pytest.raises(PlugcalError, match=rf"bonds\.{key} must be one of \["):
+            BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.8e-3, **{key: "sometimes"})
+    with pytest.raises(PlugcalError, match="formation_radius"):
+        BondModel(7.3e6, 6.775e6, 2600.0, 2600.0, 1.8e-3, formation_radius=True)

@@ -157,3 +157,76 @@ def test_auto_step_reruns_smaller_when_the_stability_monitor_stops_it(small_bloc
     fixed = dataclasses.replace(SPEC, dt=first["dt_s"], max_contact_stability=limit)
     with pytest.raises(UnstableStepError, match="unstable time step"):
         run_puncture(small_block, BASE, fixed, *materials)
+
+
+# --- model switches (docs/edem-parity.md) ---------------------------------------------------
+def test_puncture_defaults_are_the_schemas():
+    """One home per default: every ``puncture:`` default of the workflow schema is the
+    :class:`PunctureSpec` default (the CLI and the workflow run a point under one protocol)."""
+    from pathlib import Path
+
+    schema = yaml.safe_load((Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                             / "config.schema.yaml").read_text())
+    props = schema["properties"]["puncture"]["properties"]
+    spec = PunctureSpec()
+    for key, prop in props.items():
+        if key == "cone":
+            for ck, cp in prop["properties"].items():
+                assert list(getattr(spec.cone, ck)) == cp["default"] if ck == "offset" else \
+                    getattr(spec.cone, ck) == cp["default"], ck
+            continue
+        assert "default" in prop, key
+        assert getattr(spec, key) == prop["default"], key
+    from plugcal.specimen.puncture import SWITCHES
+
+    for key, allowed in SWITCHES.items():
+        assert props[key]["enum"] == list(allowed), key
+        assert getattr(spec, key) == allowed[0], key   # plugcal's own reading is the default
+
+
+def test_unknown_switch_value_names_the_allowed_values():
+    with pytest.raises(PlugcalError, match=r"puncture\.support must be one of \['free', 'tray'\]"):
+        dataclasses.replace(SPEC, support="clamped").validate()
+
+
+def test_shared_network_and_contact_lifetime(small_block, materials, base_run):
+    """``bond_network: shared`` bonds the pairs within 2 x formation_contact_radius (a
+    brute-force count), whatever X1; ``bond_lifetime: contact`` then breaks every bond
+    whose centre distance passes 2 X1: at X1 just above the formation radius no intact
+    bond is longer than 2 X1 at the end, while under ``stress`` some are."""
+    from scipy.spatial.distance import pdist
+
+    expected = int((pdist(small_block.x) < 2.1e-3).sum())
+    assert expected < base_run["result"]["bonds_formed"]       # 2 x 1.6 mm bonds more pairs
+    out = {}
+    for x1 in (1.06e-3, 2.0e-3):
+        for lifetime in ("stress", "contact"):
+            spec = dataclasses.replace(SPEC, bond_network="shared", bond_lifetime=lifetime,
+                                       formation_contact_radius=1.05e-3)
+            run = run_puncture(small_block, dataclasses.replace(BASE, contact_radius=x1), spec,
+                               *materials)
+            assert run["result"]["bonds_formed"] == expected
+            sim = run["simulation"]
+            i, j, intact = sim.bonds()
+            d = np.linalg.norm(sim.positions()[i] - sim.positions()[j], axis=1)
+            out[x1, lifetime] = (int((d[intact] > 2 * x1).sum()), run["result"]["bonds_broken"])
+    assert out[1.06e-3, "stress"][0] > 0 and out[1.06e-3, "contact"][0] == 0
+    assert out[1.06e-3, "contact"][1] > out[1.06e-3, "stress"][1]
+    assert out[2.0e-3, "contact"] == out[2.0e-3, "stress"]     # nothing stretches to 4 mm
+
+
+def test_tray_support_friction_reading_and_peak_series(small_block, materials, base_run):
+    """``support: tray`` keeps the mould walls in place (they carry load during the
+    stroke; free-standing they are gone), ``dynamic_friction: ignored`` runs without
+    rolling resistance, and ``peak_series`` picks which recorded maximum is the peak."""
+    spec = dataclasses.replace(SPEC, support="tray", dynamic_friction="ignored", peak_series="sampled")
+    run = run_puncture(small_block, BASE, spec, *materials)
+    sim, res = run["simulation"], run["result"]
+    assert abs(sim.wall_force("mould")).sum() > 0
+    assert abs(base_run["simulation"].wall_force("mould")).sum() == 0
+    assert all(it.rolling_friction == 0 for it in sim.scene.interactions)
+    assert any(it.rolling_friction > 0 for it in base_run["simulation"].scene.interactions)
+    assert res["max_force_n"] == res["max_force_sampled_10hz_n"] != res["max_force_smoothed_n"]
+    base = base_run["result"]
+    assert base["max_force_n"] == base["max_force_smoothed_n"]
+    assert res["max_force_smoothed_n"] != base["max_force_smoothed_n"]

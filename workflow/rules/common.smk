@@ -59,7 +59,7 @@ SCREENING = pipeline.screening_table(config)
 
 
 wildcard_constraints:
-    stage="screening|ascent|bbd|verify|paper_optimum",
+    stage="screening|ascent|bbd|verify|paper_optimum|paper_points",
     run=r"\d{3}",
     seed=r"\d+",
 
@@ -70,16 +70,18 @@ def runs_of(stage):
 
 def point_file_of(wildcards):
     """Later stages' design points come from upstream results, one file per run."""
-    if wildcards.stage in ("screening", pipeline.PAPER_OPTIMUM_STAGE):
+    if wildcards.stage in ("screening", pipeline.PAPER_OPTIMUM_STAGE, pipeline.PAPER_POINTS_STAGE):
         return []
     return f"results/{wildcards.stage}/points/{wildcards.run}.yaml"
 
 
 def point_params_of(wildcards):
-    """Screening points and the paper's optimum as plain params (None for the file-based
-    stages)."""
+    """Screening points, the paper's optimum and its published points as plain params
+    (None for the file-based stages)."""
     if wildcards.stage == pipeline.PAPER_OPTIMUM_STAGE:
         return canonical(pipeline.paper_optimum_point(config))
+    if wildcards.stage == pipeline.PAPER_POINTS_STAGE:
+        return canonical(pipeline.paper_point(config, int(wildcards.run)))
     if wildcards.stage != "screening":
         return None
     return canonical(pipeline.point_of(SCREENING, config, int(wildcards.run)))

@@ -60,14 +60,26 @@ properties:
       output_interval: {type: number, exclusiveMinimum: 0, default: 1.0e-3}
       sample_interval: {type: number, exclusiveMinimum: 0, default: 0.1}
       smoothing_stroke: {type: number, exclusiveMinimum: 0, default: 5.0e-4}
-      normal_stress: {enum: [signed, absolute], default: signed}
+      normal_stress: {enum: [signed, absolute, legacy_api], default: signed}
       bond_damping_ratio: {type: number, minimum: 0, default: 0.0}
       clamp_normal_force: {type: boolean, default: false}
       max_overlap_fraction: {type: number, exclusiveMinimum: 0, default: 1.5}
-      # no defaults here: the defaults of these three are plugcal's (PunctureSpec)
-      dt_bond_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-      dt_rayleigh_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-      max_contact_stability: {type: number, minimum: 0}
+      dt_bond_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
+      dt_rayleigh_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.15}
+      max_contact_stability: {type: number, minimum: 0, default: 1.0}
+      # model switches (docs/edem-parity.md): the first value of each is plugcal's own
+      bond_lifetime: {enum: [stress, contact], default: stress}
+      bond_moments: {enum: [applied, not_applied], default: applied}
+      bond_shear_velocity: {enum: [contact_point, centres], default: contact_point}
+      bond_network: {enum: [per_run, shared], default: per_run}
+      formation_contact_radius:
+        description: "contact radius [m] at which the shared bond network forms (bond_network: shared)"
+        type: number
+        exclusiveMinimum: 0
+        default: 1.05e-3
+      support: {enum: [free, tray], default: free}
+      dynamic_friction: {enum: [rolling, ignored], default: rolling}
+      peak_series: {enum: [smoothed, interval, sampled], default: smoothed}
       cone:
         type: object
         additionalProperties: false

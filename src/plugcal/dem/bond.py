@@ -18,7 +18,21 @@ Breakage (checked after the update, on the undamped loads):
 * σ = σ_n + 2|M_t| R_B / J ≥ σ_c  or  τ = |F_t|/A + |M_n| R_B / J ≥ τ_c
 * ``normal_stress_mode`` 0 ("signed", default): σ_n = −F_n/A, tension positive, so
   compression relieves the normal criterion (EDEM's sign, LAMMPS BPM, MUSEN);
-  mode 1 ("absolute"): σ_n = |F_n|/A (LIGGGHTS-INL).
+  mode 1 ("absolute"): σ_n = |F_n|/A (LIGGGHTS-INL);
+  mode 2 ("legacy_api", the EDEM 2.5 API bonded-particle sample): σ = −|F_n|/A +
+  2|M_t| R_B / J, broken if |σ| ≥ σ_c (the bending term subtracted from the normal
+  magnitude, so a large normal load of either sign breaks the bond); the shear test as above.
+* a bond may also carry a separation cutoff (row ``CUT2`` of the state, the squared centre
+  distance beyond which it breaks; +inf = none): EDEM evaluates contact models only on
+  detected contacts, so with ``lifetime: contact`` a bond stops acting, and is counted
+  broken, once its particles' contact spheres separate (d > R_ci + R_cj).
+
+Switches of the legacy EDEM API sample (``params``; defaults = the documented model):
+
+* ``P_MOMENTS`` 1: the bond moments M_n, M_t act on the particles; 0: they are computed
+  (they enter the breakage test) but not applied, as in the legacy sample;
+* ``P_CONTACT_VELOCITY`` 1: the shear rate is the relative velocity at the contact
+  point (with the spin terms); 0: the relative velocity of the centres (legacy sample).
 
 Optional viscous bond damping (EDEM has none; default 0): a force/moment −2ζ√(m* K) v
 added to the *output* only, never to the stored elastic loads.
@@ -60,9 +74,11 @@ from numba import njit, prange
 
 from .settings import CACHE, JIT
 
-# rows of the bond state array state[k, b] (the elastic loads carried between steps)
-FN, FTX, FTY, FTZ, MN, MTX, MTY, MTZ = range(8)
-BOND_STATE_WIDTH = 8
+# rows of the bond state array state[k, b]: the elastic loads carried between steps, then
+# the squared separation cutoff [m^2] (+inf: the bond lives until its stresses break it)
+FN, FTX, FTY, FTZ, MN, MTX, MTY, MTZ, CUT2 = range(9)
+BOND_LOAD_ROWS = 8
+BOND_STATE_WIDTH = 9
 # rows of the per-step scratch array work[k, b]: force on j, moment on j, moment on i
 # (the force on i is minus the force on j) and 1.0 if the bond broke in this step
 W_FX, W_FY, W_FZ, W_MJX, W_MJY, W_MJZ, W_MIX, W_MIY, W_MIZ, W_BROKE = range(10)
@@ -70,12 +86,13 @@ BOND_WORK_WIDTH = 10
 
 # layout of the bond parameter vector
 (P_KN, P_KT, P_KTW, P_KB, P_AREA, P_POLAR, P_RB, P_SIGC, P_TAUC, P_MODE,
- P_ZETA) = range(11)
-BOND_PARAM_WIDTH = 11
+ P_ZETA, P_MOMENTS, P_CONTACT_VELOCITY) = range(13)
+BOND_PARAM_WIDTH = 13
 
 
 def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_normal_stress,
-                    critical_tangential_stress, normal_stress_mode=0, damping_ratio=0.0):
+                    critical_tangential_stress, normal_stress_mode=0, damping_ratio=0.0,
+                    apply_moments=True, contact_point_velocity=True):
     """Flatten bond inputs into the parameter vector the kernel reads.
 
     Parameters
@@ -87,9 +104,13 @@ def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_nor
     critical_normal_stress, critical_tangential_stress : float
         σ_c, τ_c [Pa].
     normal_stress_mode : int
-        0 = signed (tension positive), 1 = absolute value.
+        0 = signed (tension positive), 1 = absolute value, 2 = legacy API sample.
     damping_ratio : float
         Viscous bond damping ratio ζ [-] (0 = EDEM).
+    apply_moments : bool
+        Whether the bond moments act on the particles (module notes).
+    contact_point_velocity : bool
+        Shear rate at the contact point (True) or from the centre velocities (False).
 
     Returns
     -------
@@ -110,12 +131,20 @@ def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_nor
     p[P_TAUC] = critical_tangential_stress
     p[P_MODE] = normal_stress_mode
     p[P_ZETA] = damping_ratio
+    p[P_MOMENTS] = 1.0 if apply_moments else 0.0
+    p[P_CONTACT_VELOCITY] = 1.0 if contact_point_velocity else 0.0
     return p
 
 
-def bond_arrays(nbonds):
-    """Zeroed ``(state, work)`` arrays for ``nbonds`` bonds (layouts: ``BOND_*_WIDTH``)."""
-    return np.zeros((BOND_STATE_WIDTH, nbonds)), np.zeros((BOND_WORK_WIDTH, nbonds))
+def bond_arrays(nbonds, cutoff2=None):
+    """``(state, work)`` arrays for ``nbonds`` new bonds (layouts: ``BOND_*_WIDTH``).
+
+    The loads are zero; row ``CUT2`` holds ``cutoff2`` (the squared separation cutoffs
+    [m²], scalar or one per bond), by default +inf (no separation cutoff).
+    """
+    state = np.zeros((BOND_STATE_WIDTH, nbonds))
+    state[CUT2] = math.inf if cutoff2 is None else cutoff2
+    return state, np.zeros((BOND_WORK_WIDTH, nbonds))
 
 
 @njit(parallel=True, cache=CACHE, **JIT)
@@ -129,8 +158,9 @@ def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm,
         Number of bonds (columns of ``state`` and ``work`` in use).
     bi, bj : int arrays
         Bonded particles (sorted by ``bi``).
-    state : (8, nbonds) float array
-        Elastic loads on particle *j* [N, N·m]; updated in place, zeroed when a bond breaks.
+    state : (9, nbonds) float array
+        Elastic loads on particle *j* [N, N·m]; updated in place, zeroed when a bond breaks;
+        and the squared separation cutoff [m²] (row ``CUT2``).
     alive : (nbonds,) uint8 array
         1 for an intact bond; set to 0 when it breaks (the ``intact`` flags as bytes).
     params : float array
@@ -156,7 +186,10 @@ def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm,
     sigc = params[P_SIGC]
     tauc = params[P_TAUC]
     absolute = 1.0 if params[P_MODE] > 0.5 else 0.0
+    legacy = params[P_MODE] > 1.5
     zeta = params[P_ZETA]
+    moments = params[P_MOMENTS] > 0.5
+    cpv = params[P_CONTACT_VELOCITY] > 0.5
     for b in prange(nbonds):
         i = bi[b]
         j = bj[b]
@@ -181,10 +214,14 @@ def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm,
         dvx = vel[j, 0] - vel[i, 0]
         dvy = vel[j, 1] - vel[i, 1]
         dvz = vel[j, 2] - vel[i, 2]
-        # contact-point velocity of j relative to i: (vj - lj wj x n) - (vi + li wi x n)
-        vrx = dvx - lj * (ojy * nz - ojz * ny) - li * (oiy * nz - oiz * ny)
-        vry = dvy - lj * (ojz * nx - ojx * nz) - li * (oiz * nx - oix * nz)
-        vrz = dvz - lj * (ojx * ny - ojy * nx) - li * (oix * ny - oiy * nx)
+        # contact-point velocity of j relative to i: (vj - lj wj x n) - (vi + li wi x n),
+        # or the centres' relative velocity (legacy API sample); a select keeps it exact
+        cx = dvx - lj * (ojy * nz - ojz * ny) - li * (oiy * nz - oiz * ny)
+        cy = dvy - lj * (ojz * nx - ojx * nz) - li * (oiz * nx - oix * nz)
+        cz = dvz - lj * (ojx * ny - ojy * nx) - li * (oix * ny - oiy * nx)
+        vrx = cx if cpv else dvx
+        vry = cy if cpv else dvy
+        vrz = cz if cpv else dvz
         vn = vrx * nx + vry * ny + vrz * nz
         vtx = vrx - vn * nx
         vty = vry - vn * ny
@@ -241,12 +278,18 @@ def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm,
         # (selects, not branches, so that the loop vectorises; a bond of a particle
         # removed from the domain (radius 0) breaks with it. A NaN fails every
         # comparison, so it is kept and reaches the positions, where the engine reports it.)
+        # legacy: sigma = -|Fn|/A + 2|Mt|R_B/J, broken if sigma >= sigma_c (the same test
+        # with sig_n = -|Fn|/A) or sigma <= -sigma_c <=> |Mt| <= (|Fn|/A - sigma_c) J/(2 R_B)
         sig_n = (absolute * abs(fn) - (1.0 - absolute) * fn) / area
+        sig_n = -abs(fn) / area if legacy else sig_n
         m_allow = (sigc - sig_n) * polar / (2.0 * rb)
+        m_low = (abs(fn) / area - sigc) * polar / (2.0 * rb)
         f_allow = (tauc - abs(mn) * rb / polar) * area
-        breaks = ((m_allow <= 0.0) | (mtx * mtx + mty * mty + mtz * mtz >= m_allow * m_allow)
+        mt2 = mtx * mtx + mty * mty + mtz * mtz
+        breaks = ((m_allow <= 0.0) | (mt2 >= m_allow * m_allow)
+                  | (legacy & (m_low >= 0.0) & (mt2 <= m_low * m_low))
                   | (f_allow <= 0.0) | (ftx * ftx + fty * fty + ftz * ftz >= f_allow * f_allow)
-                  | (ri * rj == 0.0))
+                  | (ri * rj == 0.0) | (d * d > state[CUT2, b]))
         was = 1.0 * alive[b]
         keep = 0.0 if breaks else was
         alive[b] = np.uint8(keep)
@@ -284,9 +327,9 @@ def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm,
         nfx = ny * ftz - nz * fty
         nfy = nz * ftx - nx * ftz
         nfz = nx * fty - ny * ftx
-        mx = mn * nx + mtx
-        my = mn * ny + mty
-        mz = mn * nz + mtz
+        mx = mn * nx + mtx if moments else 0.0
+        my = mn * ny + mty if moments else 0.0
+        mz = mn * nz + mtz if moments else 0.0
         work[W_FX, b] = fn * nx + ftx if on else 0.0
         work[W_FY, b] = fn * ny + fty if on else 0.0
         work[W_FZ, b] = fn * nz + ftz if on else 0.0
@@ -367,8 +410,8 @@ def compact_bonds(nbonds, bi, bj, state, intact, bond_id):
         Number of columns in use (intact, or broken since the last compaction).
     bi, bj, bond_id : int arrays
         Bonded particles and formation index of every column; permuted in place.
-    state : (8, n) float array
-        Elastic loads; permuted in place.
+    state : (9, n) float array
+        Elastic loads and cutoffs; permuted in place (a broken bond's row is zeroed).
     intact : bool array
         Intact flags; permuted in place.
 
@@ -409,6 +452,7 @@ def compact_bonds(nbonds, bi, bj, state, intact, bond_id):
         bj[b] = gone_j[k]
         bond_id[b] = gone_id[k]
         intact[b] = False
-        for r in range(BOND_STATE_WIDTH):
+        for r in range(BOND_LOAD_ROWS):
             state[r, b] = 0.0
+        state[CUT2, b] = 0.0
     return w

@@ -8,6 +8,8 @@ these objects, and the specimen/puncture code builds them directly.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -71,7 +73,13 @@ class Interaction:
             raise PlugcalError(f"interaction {self.a}-{self.b}: friction coefficients must be >= 0")
 
 
-NORMAL_STRESS_MODES = {"signed": 0, "absolute": 1}
+NORMAL_STRESS_MODES = {"signed": 0, "absolute": 1, "legacy_api": 2}
+#: what ends a bond besides its stresses (see :mod:`.bond`)
+BOND_LIFETIMES = ("stress", "contact")
+#: whether the bond moments act on the particles
+BOND_MOMENTS = ("applied", "not_applied")
+#: the relative velocity that loads the bond in shear
+BOND_SHEAR_VELOCITIES = ("contact_point", "centres")
 
 
 @dataclass(frozen=True)
@@ -88,10 +96,25 @@ class BondModel:
         Bonded-disk radius R_B [m].
     formation_time : float
         Time at which every pair with overlapping *contact* spheres is bonded [s].
-    normal_stress : {"signed", "absolute"}
-        Sign convention of the normal term of the breakage test (see :mod:`.bond`).
+    normal_stress : {"signed", "absolute", "legacy_api"}
+        Form of the normal term of the breakage test (see :mod:`.bond`).
     damping_ratio : float
         Optional viscous bond damping ratio ζ [-]; EDEM has none (0).
+    lifetime : {"stress", "contact"}
+        ``stress``: a bond lives until its stresses break it, at any distance;
+        ``contact``: it also breaks, for good, once the pair's contact spheres separate
+        (centre distance > R_ci + R_cj), as EDEM evaluates contact models (bonds among
+        them) only on detected contacts.
+    moments : {"applied", "not_applied"}
+        Whether the bond moments act on the particles (the legacy EDEM API sample
+        computes them for the breakage test only).
+    shear_velocity : {"contact_point", "centres"}
+        The relative velocity that loads the bond in shear: at the contact point (spin
+        terms included) or of the centres (legacy API sample).
+    formation_radius : float or None
+        Contact radius [m] that decides which pairs are bonded at formation; ``None``: the
+        particles' own contact radius. With a value the network is fixed by it, whatever
+        contact radius the particles carry during the run.
     """
 
     normal_stiffness: float
@@ -102,6 +125,10 @@ class BondModel:
     formation_time: float = 0.0
     normal_stress: str = "signed"
     damping_ratio: float = 0.0
+    lifetime: str = "stress"
+    moments: str = "applied"
+    shear_velocity: str = "contact_point"
+    formation_radius: float | None = None
 
     def __post_init__(self):
         for key in ("normal_stiffness", "tangential_stiffness", "critical_normal_stress",
@@ -114,6 +141,17 @@ class BondModel:
             raise PlugcalError("bonds.damping_ratio must be >= 0")
         if self.formation_time < 0:
             raise PlugcalError("bonds.formation_time must be >= 0")
+        for key, allowed in (("lifetime", BOND_LIFETIMES), ("moments", BOND_MOMENTS),
+                             ("shear_velocity", BOND_SHEAR_VELOCITIES)):
+            if getattr(self, key) not in allowed:
+                raise PlugcalError(f"bonds.{key} must be one of {list(allowed)}, got "
+                                   f"{getattr(self, key)!r}")
+        if self.formation_radius is not None and not (
+                isinstance(self.formation_radius, (int, float))
+                and not isinstance(self.formation_radius, bool)
+                and math.isfinite(self.formation_radius) and self.formation_radius > 0):
+            raise PlugcalError(f"bonds.formation_radius must be a length > 0 [m] or null, got "
+                               f"{self.formation_radius!r}")
 
 
 def _vec(value, key) -> np.ndarray:

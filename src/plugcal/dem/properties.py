@@ -119,7 +119,7 @@ def bond_network_frequency(bi, bj, pos, rad, invm, invI, kn, kt, radius, rtol=1e
     """
     from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
-    from .bond import bond_arrays, bond_forces, bond_parameters
+    from .bond import BOND_LOAD_ROWS, bond_arrays, bond_forces, bond_parameters
 
     n = len(rad)
     nb = len(bi)
@@ -150,7 +150,7 @@ def bond_network_frequency(bi, bj, pos, rad, invm, invI, kn, kt, radius, rtol=1e
         s = eps / umax
         vel = np.ascontiguousarray((s * u[:3 * n]).reshape(n, 3))
         omg = np.ascontiguousarray((s * u[3 * n:]).reshape(n, 3))
-        state[:] = 0.0
+        state[:BOND_LOAD_ROWS] = 0.0     # the loads; the cutoffs (row CUT2) stay +inf
         intact[:] = True
         frc[:] = 0.0
         trq[:] = 0.0

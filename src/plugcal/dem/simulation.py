@@ -19,7 +19,7 @@ import numpy as np
 from .. import interrupts
 from ..errors import PlugcalError
 from . import settings  # noqa: F401  (configures the numba cache before numba compiles)
-from .bond import bond_arrays, bond_parameters
+from .bond import BOND_PARAM_WIDTH, bond_arrays, bond_parameters
 from .engine import (LEFT_DOMAIN, NAN, OK, PAIR_OVERLAP, PAIR_UNSTABLE, WALL_OVERLAP,
                      WALL_UNSTABLE, advance, compute_forces)
 from .model import NORMAL_STRESS_MODES, Cone, FrustumMould, Plane, Scene
@@ -111,7 +111,7 @@ class Simulation:
         self._bid = np.zeros(0, np.int64)
         self._bstate, self._bwork = bond_arrays(0)
         self._bintact = np.zeros(0, np.bool_)
-        self._bparams = np.zeros(11)
+        self._bparams = np.zeros(BOND_PARAM_WIDTH)
         self._info = np.zeros(5, np.int64)
         self._stab = np.zeros(1)       # largest contact omega*dt since the last record
         self._stab_recorded = 0.0      # ... over the records already taken
@@ -273,7 +273,7 @@ class Simulation:
         if sc.bonds is not None:
             # the bond network only exists later; estimate it now on the worst case
             # (bonds to every contact-radius neighbour) so a bad dt fails before running
-            bi, bj = half_pairs(self._pos, self._crad, 0.0, self._lo, self._hi)
+            bi, bj = half_pairs(self._pos, self._formation_radii(), 0.0, self._lo, self._hi)
             bond_limit = self._bond_limit(bi, bj)
             self.dt_stable = min(t_r, bond_limit)
         self.dt_auto = min(sc.options.auto_dt_rayleigh_fraction * t_r,
@@ -392,12 +392,22 @@ class Simulation:
                               f"reduce dt (now {self.dt:.3g} s) or check the set-up")
 
     # ---------------------------------------------------------------- bonds
+    def _formation_radii(self):
+        """Per-particle radii [m] whose overlap decides bond formation (internal order)."""
+        fr = self.scene.bonds.formation_radius
+        return self._crad if fr is None else np.maximum(self._rad, fr)
+
     def form_bonds(self):
-        """Bond every pair whose contact spheres overlap now (stress-free, once)."""
+        """Bond every pair whose contact spheres overlap now (stress-free, once).
+
+        The spheres are those of ``bonds.formation_radius`` where it is set. With
+        ``bonds.lifetime: contact`` each bond also gets its separation cutoff, the sum of
+        its particles' contact radii (a bond formed beyond it breaks at the first step).
+        """
         b = self.scene.bonds
         if b is None:
             raise PlugcalError("the scene has no bonds block")
-        bi, bj = half_pairs(self._pos, self._crad, 0.0, self._lo, self._hi)
+        bi, bj = half_pairs(self._pos, self._formation_radii(), 0.0, self._lo, self._hi)
         with self._threads():
             limit = self._bond_limit(bi, bj)
         if self.dt > limit:
@@ -406,11 +416,14 @@ class Simulation:
         self._nb = len(bi)
         self._bi, self._bj = bi, bj
         self._bid = np.arange(self._nb)
-        self._bstate, self._bwork = bond_arrays(self._nb)
+        cut2 = (self._crad[bi] + self._crad[bj]) ** 2 if b.lifetime == "contact" else None
+        self._bstate, self._bwork = bond_arrays(self._nb, cut2)
         self._bintact = np.ones(self._nb, np.bool_)
         self._bparams = bond_parameters(b.normal_stiffness, b.tangential_stiffness, b.radius,
                                         b.critical_normal_stress, b.critical_tangential_stress,
-                                        NORMAL_STRESS_MODES[b.normal_stress], b.damping_ratio)
+                                        NORMAL_STRESS_MODES[b.normal_stress], b.damping_ratio,
+                                        apply_moments=b.moments == "applied",
+                                        contact_point_velocity=b.shear_velocity == "contact_point")
         self.bonds_formed = self._nb
         self._bonds_pending = False
         return self._nb

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 import pandas as pd
@@ -131,9 +131,39 @@ class ConeSpec:
         return 0.5 * self.base_diameter / math.tan(math.radians(0.5 * self.included_angle))
 
 
+#: the semantic switches of the puncture model and their allowed values, the first of each
+#: being plugcal's own behaviour (docs/edem-parity.md gives the source of every choice)
+SWITCHES = {
+    # a bond also ends once its contact spheres separate (EDEM: contact models run only on
+    # detected contacts) or only by its stresses
+    "bond_lifetime": ("stress", "contact"),
+    # the bond moments act on the particles, or only enter the breakage test (legacy API)
+    "bond_moments": ("applied", "not_applied"),
+    # the shear rate at the contact point, or from the centres' velocities (legacy API)
+    "bond_shear_velocity": ("contact_point", "centres"),
+    # bonds formed per run at the run's contact radius X1, or one network formed at
+    # formation_contact_radius and shared by every run (X1 then only the contact radius)
+    "bond_network": ("per_run", "shared"),
+    # the block stands free on the base plate, or stays in its tray cell (the mould)
+    "support": ("free", "tray"),
+    # Table 1's "dynamic friction" is EDEM's rolling friction, or no rolling resistance
+    "dynamic_friction": ("rolling", "ignored"),
+    # the series the maximum force is read from: 1 ms means smoothed over
+    # smoothing_stroke, the 1 ms means themselves, or the 10 Hz samples
+    "peak_series": ("smoothed", "interval", "sampled"),
+    "normal_stress": ("signed", "absolute", "legacy_api"),
+}
+
+
 @dataclass(frozen=True)
 class PunctureSpec:
-    """Texture-analyser settings and the numerical protocol (SI units)."""
+    """Texture-analyser settings, the numerical protocol and the model switches (SI units).
+
+    The defaults are the schema's (``workflow/schemas/config.schema.yaml``; a test keeps
+    them equal). The switches (:data:`SWITCHES`) choose between plugcal's reading of the
+    bonded model (the first value of each) and the readings of EDEM's documentation and
+    API samples (``docs/edem-parity.md``).
+    """
 
     speed: float = 0.030
     return_speed: float = 0.045
@@ -151,11 +181,26 @@ class PunctureSpec:
     normal_stress: str = "signed"
     bond_damping_ratio: float = 0.0
     clamp_normal_force: bool = False
-    max_overlap_fraction: float = 0.5
+    max_overlap_fraction: float = 1.5
     max_contact_stability: float = 1.0
+    bond_lifetime: str = "stress"
+    bond_moments: str = "applied"
+    bond_shear_velocity: str = "contact_point"
+    bond_network: str = "per_run"
+    formation_contact_radius: float = 1.05e-3
+    support: str = "free"
+    dynamic_friction: str = "rolling"
+    peak_series: str = "smoothed"
     cone: ConeSpec = field(default_factory=ConeSpec)
 
     def validate(self):
+        for key, allowed in SWITCHES.items():
+            if getattr(self, key) not in allowed:
+                raise PlugcalError(f"puncture.{key} must be one of {list(allowed)}, got "
+                                   f"{getattr(self, key)!r}")
+        if not self.formation_contact_radius > 0:
+            raise PlugcalError(f"puncture.formation_contact_radius must be > 0 [m], got "
+                               f"{self.formation_contact_radius!r}")
         if self.dt != "auto" and not (isinstance(self.dt, (int, float)) and self.dt > 0):
             raise PlugcalError(f"puncture.dt must be > 0 or 'auto', got {self.dt!r}")
         for key in ("speed", "return_speed", "trigger_force", "output_interval",
@@ -186,6 +231,18 @@ def _moving_average(y, window):
     num = np.convolve(y, kernel, mode="same")
     norm = np.convolve(np.ones(len(y)), kernel, mode="same")
     return num / norm
+
+
+def _force_protocol(spec):
+    """One sentence: which series ``max_force_n`` is the maximum of."""
+    mean = f"the cone reaction averaged per {spec.output_interval * 1e3:g} ms"
+    if spec.peak_series == "interval":
+        return f"max over the forward stroke of {mean}"
+    if spec.peak_series == "sampled":
+        return (f"max of {mean}, sampled every {spec.sample_interval:g} s from the trigger "
+                f"(the texture analyser's rate)")
+    return (f"max over the forward stroke of {mean} and smoothed by a centred moving "
+            f"average over {spec.smoothing_stroke * 1e3:g} mm of stroke")
 
 
 def run_puncture(block: Block, params: BondParams, spec: PunctureSpec, materials, interactions,
@@ -256,7 +313,13 @@ def _puncture(block, params, spec, dt, materials, interactions, progress, snapsh
                       critical_normal_stress=params.critical_normal_stress,
                       critical_tangential_stress=params.critical_tangential_stress,
                       radius=params.bond_radius, formation_time=0.0,
-                      normal_stress=spec.normal_stress, damping_ratio=spec.bond_damping_ratio)
+                      normal_stress=spec.normal_stress, damping_ratio=spec.bond_damping_ratio,
+                      lifetime=spec.bond_lifetime, moments=spec.bond_moments,
+                      shear_velocity=spec.bond_shear_velocity,
+                      formation_radius=(spec.formation_contact_radius
+                                        if spec.bond_network == "shared" else None))
+    if spec.dynamic_friction == "ignored":
+        interactions = [replace(it, rolling_friction=0.0) for it in interactions]
     cone_wall = Cone(material="steel", name="cone", apex=apex0, axis=(0, 0, 1),
                      half_angle=0.5 * cone.included_angle, height=cone.height,
                      shank_height=cone.shank_height)
@@ -275,7 +338,8 @@ def _puncture(block, params, spec, dt, materials, interactions, progress, snapsh
     scene.domain = ((-half, -half, scene.domain[0][2]), (half, half, zmax))
     sim = Simulation(scene)
     sim.form_bonds()
-    sim.set_wall_active("mould", False)
+    if spec.support == "free":
+        sim.set_wall_active("mould", False)
     if snapshot:
         snapshot("a", sim)
     sim.set_wall_velocity("cone", (0, 0, -spec.speed))
@@ -352,14 +416,15 @@ def _puncture(block, params, spec, dt, materials, interactions, progress, snapsh
     idx = np.clip(np.searchsorted(t, t_samp - 1e-12), 0, len(t) - 1)
     samples = pd.DataFrame({"t_s": t[idx], "displacement_m": disp[idx], "force_n": f_mean[idx]})
     wall = time.perf_counter() - t_wall
+    peaks = {"smoothed": float(smooth[imax]), "interval": float(f_mean[forward].max()),
+             "sampled": float(samples["force_n"].max())}
     result = {
-        "max_force_n": float(smooth[imax]),
+        "max_force_n": peaks[spec.peak_series],
+        "max_force_smoothed_n": peaks["smoothed"],
         "displacement_at_max_m": float(disp[imax]),
-        "max_force_unsmoothed_n": float(f_mean[forward].max()),
-        "max_force_sampled_10hz_n": float(samples["force_n"].max()),
-        "force_protocol": (f"max over the forward stroke of the cone reaction averaged per "
-                           f"{spec.output_interval * 1e3:g} ms and smoothed by a centred moving "
-                           f"average over {spec.smoothing_stroke * 1e3:g} mm of stroke"),
+        "max_force_unsmoothed_n": peaks["interval"],
+        "max_force_sampled_10hz_n": peaks["sampled"],
+        "force_protocol": _force_protocol(spec),
         "block_height_m": height,
         "stroke_m": stroke,
         "trigger_time_s": t_trig,

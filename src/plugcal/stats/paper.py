@@ -87,6 +87,38 @@ class PaperTables:
         t = self.table7
         return pd.DataFrame({"X2": t["x2_coded"], "X3": t["x3_coded"], "X6": t["x6_coded"], "F": t[RESPONSE]}).astype(float)
 
+    def design_points(self) -> pd.DataFrame:
+        """Every published EDEM run as a point of the six factors: Table 3's 16, Table 5's
+        6 and Table 7's 17, in that order and each table's printed order.
+
+        Returns
+        -------
+        DataFrame
+            ``table`` (3, 5 or 7), ``run`` (the printed number), ``X1``..``X6`` in SI units
+            and ``paper_n``, the published maximum puncture force [N]. The factors a table
+            does not vary are at the mid-level of Table 2, as the paper's text states for
+            the steepest-ascent and Box-Behnken runs; Table 7's coded levels are decoded
+            with Table 6.
+        """
+        t2 = self.table2.set_index("factor")
+        mid = {f: 0.5 * float(t2.loc[f, "low_si"] + t2.loc[f, "high_si"]) for f in COLUMNS}
+        rows = []
+        for _, r in self.table3.iterrows():
+            rows.append({"table": 3, "run": int(r["run"]),
+                         **{f: float(r[c]) for f, c in COLUMNS.items()}, "paper_n": float(r[RESPONSE])})
+        for _, r in self.table5.iterrows():
+            rows.append({"table": 5, "run": int(r["step"]),
+                         **{f: float(r[COLUMNS[f]]) if f in BBD_FACTORS else mid[f] for f in COLUMNS},
+                         "paper_n": float(r[RESPONSE])})
+        levels = self.table6.set_index("coded_level")
+        for _, r in self.table7.iterrows():
+            coded = {f: int(r[f"{f.lower()}_coded"]) for f in BBD_FACTORS}
+            rows.append({"table": 7, "run": int(r["run"]),
+                         **{f: float(levels.loc[coded[f], COLUMNS[f]]) if f in coded else mid[f]
+                            for f in COLUMNS},
+                         "paper_n": float(r[RESPONSE])})
+        return pd.DataFrame(rows)
+
     def display_scale(self) -> dict[str, float]:
         """SI -> display divisor per factor (1e6 for stiffness, 1e-3 for lengths)."""
         return dict(zip(self.table2["factor"], self.table2["display_scale"].astype(float)))
