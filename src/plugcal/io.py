@@ -316,6 +316,24 @@ def atomic_directory(path: str | os.PathLike, command: str | None = None,
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+def refuse_duplicate_columns(path: str | os.PathLike) -> None:
+    """Refuse a CSV file whose header names a column twice.
+
+    pandas renames a repeated column ``y`` to ``y.1`` and a reader would silently use the
+    first; which one was meant cannot be known.
+    """
+    import csv
+
+    with open(path, newline="", encoding="utf-8", errors="replace") as fh:
+        for row in csv.reader(fh, skipinitialspace=True):
+            if row and not row[0].lstrip().startswith("#"):      # comment lines come first
+                names = [c.strip() for c in row]
+                dup = [n for k, n in enumerate(names) if n in names[:k]]
+                if dup:
+                    raise PlugcalError(f"{path}: column {dup[0]!r} appears more than once in the header")
+                return
+
+
 def read_json(path: str | os.PathLike) -> Any:
     """Read a JSON file, turning a missing or corrupt file into a :class:`PlugcalError`."""
     path = Path(path)

@@ -284,6 +284,24 @@ cases:
     files: {s.yaml: {base: scene}, results/keep.txt: "keep me\n"}
     expect: "--out results: directory exists and is not a plugcal output"
 
+  # -------------------------------------------------------------- plugcal dem bench
+  - id: bench-pack-duplicate-column
+    argv: [dem, bench, --pack, p.csv, --steps, "1"]
+    files: {p.csv: "x,y,z,z,r\n0,0,0.002,0.002,0.001\n"}
+    expect: "p.csv: column 'z' appears more than once in the header"
+  - id: bench-pack-missing
+    argv: [dem, bench, --pack, nope.csv, --steps, "1"]
+    expect: "pack file not found: nope.csv"
+  - id: bench-steps-zero
+    argv: [dem, bench, --pack, p.csv, --steps, "0"]
+    files: {p.csv: "x,y,z,r\n0,0,0.002,0.001\n"}
+    expect: "--steps must be >= 1"
+  - id: bench-out-is-directory
+    argv: [dem, bench, --pack, p.csv, --steps, "1", --out, od]
+    files: {p.csv: "x,y,z,r\n0,0,0.002,0.001\n"}
+    dirs: [od]
+    expect: "--out od: is a directory"
+
   # ------------------------------------------------------------- plugcal dem verify
   - id: verify-unknown-case
     argv: [dem, verify, --case, nope, --out, out]

@@ -57,12 +57,13 @@ def _bench(args) -> int:
     import pandas as pd
 
     from ..errors import PlugcalError
-    from ..io import atomic_write_json, check_output_file, to_jsonable
+    from ..io import atomic_write_json, check_output_file, refuse_duplicate_columns, to_jsonable
     from . import bench
 
     pack = Path(args.pack) if args.pack else Path(__file__).resolve().parents[3] / "benchmarks/data/pack_4000.csv"
     if not pack.is_file():
         raise PlugcalError(f"pack file not found: {pack} (give --pack)")
+    refuse_duplicate_columns(pack)
     try:
         xr = pd.read_csv(pack)[["x", "y", "z", "r"]].to_numpy(float)
     except (KeyError, ValueError) as exc:

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import PlugcalError
+from ..io import refuse_duplicate_columns
 
 
 def parse_factor_list(text: str) -> list[str]:
@@ -42,7 +43,7 @@ def read_doe_csv(path: str | Path, factors: Sequence[str], response: str) -> pd.
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise PlugcalError(f"{path}: not a readable CSV table ({str(exc).splitlines()[0]})") from None
     frame.columns = [str(c).strip() for c in frame.columns]
-    _refuse_duplicate_columns(path)
+    refuse_duplicate_columns(path)
     if response in factors:
         raise PlugcalError(f"--response {response} is also listed in --factors")
     needed = list(factors) + [response]
@@ -67,16 +68,6 @@ def read_doe_csv(path: str | Path, factors: Sequence[str], response: str) -> pd.
     if data.empty:
         raise PlugcalError(f"{path}: no data rows")
     return data
-
-
-def _refuse_duplicate_columns(path: Path) -> None:
-    """pandas renames a repeated column ``y`` to ``y.1``; which one was meant is unknown."""
-    head = pd.read_csv(path, dtype=str, header=None, nrows=1, keep_default_na=False,
-                       skipinitialspace=True, comment="#")
-    names = [str(c).strip() for c in head.iloc[0]] if len(head) else []
-    dup = [n for k, n in enumerate(names) if n in names[:k]]
-    if dup:
-        raise PlugcalError(f"{path}: column {dup[0]!r} appears more than once in the header")
 
 
 def read_replicates_csv(path: str | Path, column: str) -> list[float]:
