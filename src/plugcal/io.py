@@ -303,7 +303,8 @@ def atomic_directory(path: str | os.PathLike, command: str | None = None,
     command = current_policy()[0] if command is None else command
     force = current_policy()[1] if force is None else force
     check_output_dir(path, command, force)    # before any work: names the path as given
-    path = Path(os.path.abspath(path))
+    # a link to a directory: write into its target, never replace the user's link
+    path = Path(os.path.realpath(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(path)
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.p{os.getpid()}.", suffix=".tmp", dir=path.parent))

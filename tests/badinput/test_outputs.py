@@ -144,3 +144,13 @@ def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
     assert not stale.exists()
     assert live.exists() and other.exists()
     assert remove_stale_temporaries(tmp_path / "002") == [other]
+
+
+def test_link_to_a_directory_is_written_through_not_replaced(tmp_path):
+    target = tmp_path / "target"
+    _write(target, {"a.csv": "1"})
+    link = tmp_path / "link"
+    link.symlink_to(target)
+    _write(link, {"b.csv": "2"})
+    assert link.is_symlink()
+    assert sorted(os.listdir(target)) == [MANIFEST, "b.csv"]
