@@ -132,7 +132,9 @@ def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
     removed = []
     if not path.parent.is_dir():
         return removed
-    pattern = re.compile(rf"^\.{re.escape(path.name)}\.(?:p(\d+)\.)?[^/]*\.tmp$")
+    # mkstemp/mkdtemp names: prefix, 8 random characters, suffix; a sibling output whose
+    # name starts with this one's (001 and 001.yaml) must not match
+    pattern = re.compile(rf"^\.{re.escape(path.name)}\.(?:p(\d+)\.)?[a-z0-9_]{{8}}(?:\.[a-z0-9]+)?\.tmp$")
     for sibling in path.parent.iterdir():
         m = pattern.match(sibling.name)
         if not m or sibling.is_symlink():

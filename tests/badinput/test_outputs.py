@@ -133,16 +133,20 @@ def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
     # a killed job's pid is dead; the temporary of a live process (ours) is kept
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
                           capture_output=True, text=True, check=True).stdout.strip()
-    stale = tmp_path / f".001.p{dead}.abcd.tmp"
+    stale = tmp_path / f".001.p{dead}.abcd1234.tmp"
     stale.mkdir()
     (stale / "result.json").write_text("{}")
-    live = tmp_path / f".001.p{os.getpid()}.efgh.tmp"
+    live = tmp_path / f".001.p{os.getpid()}.efgh1234.tmp"
     live.mkdir()
-    other = tmp_path / f".002.p{dead}.ijkl.tmp"
+    other = tmp_path / f".002.p{dead}.ijkl1234.tmp"
     other.mkdir()
+    longer = tmp_path / f".001.yaml.p{dead}.mnop1234.tmp"      # another output's
+    longer.write_text("")
+    legacy = tmp_path / ".001.qrst1234.tmp"                    # before pids were recorded
+    legacy.mkdir()
     _write(tmp_path / "001", {"result.json": json.dumps({"ok": 1})})
-    assert not stale.exists()
-    assert live.exists() and other.exists()
+    assert not stale.exists() and not legacy.exists()
+    assert live.exists() and other.exists() and longer.exists()
     assert remove_stale_temporaries(tmp_path / "002") == [other]
 
 
