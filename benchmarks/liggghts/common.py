@@ -4,7 +4,7 @@ Both ``make_pack.py`` (settling) and ``run_liggghts.py`` (timed run) build their
 input decks from the functions below, so the two use exactly the same contact
 model and material parameters.
 
-Case (a) parameters (paper Table 1; see /work/shared/reference/dem-model.md §2):
+Case (a) parameters (paper Table 1, ``config/paper/table1_material.yaml``):
 
 * particles (atom type 1): R = 1 mm, rho = 395 kg/m^3, E = 1.25 MPa, nu = 0.43
 * walls (atom type 2, stainless steel): E = 7.0e10 Pa, nu = 0.35

@@ -89,7 +89,7 @@ def test_bond_loads_are_bitwise_equal_at_256_and_512_bits(tmp_path):
 
 
 def test_a_bad_width_is_a_one_line_error():
-    proc = subprocess.run([sys.executable, "-m", "plugcal", "dem", "warmup"],
+    proc = subprocess.run([sys.executable, "-m", "plugcal", "dem", "verify", "--help"],
                           env=_env(PLUGCAL_VECTOR_WIDTH="265"), capture_output=True, text=True)
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [

@@ -10,8 +10,9 @@
   the file that holds the *top-level* function, so a change in an inlined helper in
   another module would be missed. We therefore key the cache directory by a hash of all
   engine sources (``cache_dir()``, under ``$PLUGCAL_NUMBA_CACHE`` or
-  ``~/.cache/plugcal/numba``); parallel Snakemake jobs warm it once first
-  (``plugcal dem warmup``) so they never write the same cache file concurrently.
+  ``~/.cache/plugcal/numba``); the workflow warms it once first (rule ``compile_kernels``,
+  :func:`plugcal.specimen.warmup.warm_up`) so that parallel jobs never write the same
+  cache file concurrently.
 * Vector width – on a CPU with AVX-512, LLVM's default tuning ("prefer-256-bit") keeps
   the vectorised loops at four doubles per instruction; the bond update pass is bound by
   its instruction count, not by memory, and runs 1.4–1.5× faster with eight

@@ -3,8 +3,8 @@
 Every case is a function returning a list of :class:`Row`
 ``(case, quantity, expected, got, relative_error, passed)``; :func:`run_cases` runs a
 selection and ``plugcal dem verify --out DIR`` writes them to ``DIR/verification.csv``.
-The expected numbers are those of ``dem-model.md`` §1.4, §2.5 and §5 (reference
-notes for the project), restated here so the suite is self-contained.
+The expected numbers are the analytic solutions cited with each case in
+``docs/validation.md``, restated here so the suite is self-contained.
 
 Measurements use only the public API (:class:`~plugcal.dem.Simulation` records and
 tracked particles), except the bonded-pair single-mode cases, which drive the bond law
@@ -67,12 +67,13 @@ def _row(case, quantity, expected, got, tol, scale=None):
 
 
 # ---------------------------------------------------------------------- materials
-#: the paper's substrate particle and steel (dem-model.md §0)
+#: the paper's substrate particle and steel (its Table 1), fixed here: the suite's references are computed for them
 BLOCK = Material("block", 395.0, 1.25e6, 0.43)
 STEEL = Material("steel", 7850.0, 7.0e10, 0.35)
 #: a wall material so stiff that E* equals the particle's own E/(1 − ν²)
 RIGID = Material("rigid", 1.0e4, 1.0e30, 0.3)
-#: paper parameter set P (dem-model.md §0)
+#: the paper's calibrated bond set (its optimum X2, X3, X6; σ_c = τ_c = 2600 Pa, the mid-level):
+#: S_n, S_t [N/m³], σ_c, τ_c [Pa], R_B [m]
 SN, ST, SIGC, TAUC, RB = 7.3e6, 6.775e6, 2600.0, 2600.0, 1.813e-3
 
 
@@ -538,7 +539,7 @@ def _chain_scene(n, sn, st, push_speed, t_push, duration, interval, zeta, tip_ma
 
 
 def cantilever_theory(n, f, sn=SN, st=ST, lb=2e-3, rb=RB):
-    """Discrete chain tip deflection and rotation (dem-model.md §5.4)."""
+    """Discrete chain tip deflection and rotation (Euler–Bernoulli beam of bond springs; docs/validation.md)."""
     polar = 0.5 * math.pi * rb**4
     kb, ks = sn * polar / 2, st * math.pi * rb**2
     delta = f * lb**2 * n**3 / (3 * kb) * (1 - 1 / (4 * n**2)) + n * f / ks
