@@ -54,6 +54,14 @@ def bbd_fit(cfg, tmp_path_factory):
     return fitted, out
 
 
+@pytest.fixture(scope="module")
+def optimised(cfg, bbd_fit, tmp_path_factory):
+    """The optimise stage run on that model.json: its output directory."""
+    out = tmp_path_factory.mktemp("optimum")
+    pipeline.optimise_stage(cfg, bbd_fit[1], out / "optimum.json", out / "level_set.png")
+    return out
+
+
 # ---------------------------------------------------------------- round trips
 def test_quadratic_result_round_trips_and_predicts_to_the_last_digit(bbd_fit):
     fitted, path = bbd_fit
@@ -70,16 +78,15 @@ def test_quadratic_result_round_trips_and_predicts_to_the_last_digit(bbd_fit):
     assert loaded.levels == fitted.levels and loaded.alpha == fitted.alpha == 0.05
 
 
-def test_the_optimum_from_the_loaded_model_equals_the_optimum_from_the_fit(cfg, bbd_fit, tmp_path):
+def test_the_optimum_from_the_loaded_model_equals_the_optimum_from_the_fit(cfg, bbd_fit, optimised):
     """``optimise`` loads model.json instead of refitting: nothing changes, to the last digit,
     and it writes only its two declared outputs (no ``optimum.model.json`` any more)."""
-    fitted, path = bbd_fit
+    fitted, _ = bbd_fit
     opt = cfg["optimise"]
     from_fit = optimize_to_target(fitted, float(cfg["target_force"]), n_starts=int(opt["starts"]),
                                   seed=int(cfg["seed"]), rule=opt["rule"])
-    pipeline.optimise_stage(cfg, path, tmp_path / "optimum.json", tmp_path / "level_set.png")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["level_set.png", "optimum.json"]
-    written = json.loads((tmp_path / "optimum.json").read_text())
+    assert sorted(p.name for p in optimised.iterdir()) == ["level_set.png", "optimum.json"]
+    written = json.loads((optimised / "optimum.json").read_text())
     assert written == as_json(from_fit.to_dict())
     assert as_json(OptimizationResult.from_dict(written).to_dict()) == written
 
@@ -192,16 +199,15 @@ def _floats_differ(a, b, path=""):
 
 
 @pytest.fixture(scope="module")
-def recomputed(cfg, bbd_fit, tmp_path_factory):
+def recomputed(cfg, bbd_fit, optimised, tmp_path_factory):
     """anova.json, model.json and optimum.json recomputed from the committed responses."""
     out = tmp_path_factory.mktemp("stages")
     pipeline.analyze_screening_stage(cfg, PUBLISHED / "screening_responses.csv", out / "anova.json", out / "p.png")
-    pipeline.optimise_stage(cfg, bbd_fit[1], out / "optimum.json", out / "level_set.png")
     model = json.loads(bbd_fit[1].read_text())
     # the sections model.json gained with round-tripping; the published one predates them
     model = {k: v for k, v in model.items() if k not in ("data", "fit")}
     return {"anova.json": json.loads((out / "anova.json").read_text()), "model.json": model,
-            "optimum.json": json.loads((out / "optimum.json").read_text())}
+            "optimum.json": json.loads((optimised / "optimum.json").read_text())}
 
 
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])

@@ -328,7 +328,9 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     ver = pd.read_csv(inputs["verify"])
     sec.table(ver[["run", "block_seed", "max_force_n", "max_force_unsmoothed_n", "max_force_sampled_10hz_n"]],
               caption="Three DEM runs at the optimum, each on a specimen of a new seed.")
-    sec.table(pd.DataFrame([one]), caption="One-sample t-test against the measured 4.633 N (SPSS fields). Paper: mean 4.72 N, error 1.88 %, P = 0.799.")
+    pv = paper.published["verification"]
+    sec.table(pd.DataFrame([one]), caption=f"One-sample t-test against the measured {target:g} N (SPSS fields). "
+                                           f"Paper: mean {pv['mean_n']:g} N, error {pv['relative_error_percent']:g} %, P = {pv['p_value']:g}.")
     if "independent" in tt:
         sec.table(pd.DataFrame(tt["independent"]["rows"]) if "rows" in tt["independent"] else pd.DataFrame([tt["independent"]]),
                   caption="Independent-samples test against the physical replicates.")
@@ -342,7 +344,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     sec.table(pd.DataFrame([{
         "max_force_n": po["max_force_n"], "max_force_unsmoothed_n": po["max_force_unsmoothed_n"],
         "max_force_sampled_10hz_n": po["max_force_sampled_10hz_n"],
-        "ratio to the measured 4.633 N": po["max_force_n"] / target,
+        f"ratio to the measured {target:g} N": po["max_force_n"] / target,
         "paper's EDEM at it [N]": paper.published["verification"]["mean_n"],
         "bonds_formed": po["bonds_formed"], "bonds_broken": po["bonds_broken"], "block_seed": po["block_seed"],
         "dt_s": po["dt_s"]}]),
