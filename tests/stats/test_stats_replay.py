@@ -25,7 +25,8 @@ def verdict(audit, item):
 
 def test_outputs_exist(replay):
     out, audit, doc = replay
-    assert {p.name for p in out.iterdir()} == {"audit.csv", "replay.json", "replay.html"}
+    # and the manifest that marks the directory as plugcal's (issue 20)
+    assert {p.name for p in out.iterdir()} == {"audit.csv", "replay.json", "replay.html", ".plugcal-manifest.json"}
     assert list(pd.read_csv(out / "audit.csv").columns) == ["section", "item", "published", "recomputed", "difference", "decimals", "verdict", "explanation"]
     assert set(audit["verdict"]) == {"agrees", "disagrees", "derived"}
     html = (out / "replay.html").read_text()
