@@ -171,14 +171,29 @@ def check_design(cfg, source="config", locate=None) -> None:
     n_factors = ascent.get("n_factors")
     if n_factors is not None and n_factors > len(factors):
         raise PlugcalError(f"{source}: ascent.n_factors = {n_factors} exceeds the {len(factors)} factors")
-    _check_screening_points(cfg, source)
+    _check_screening_points(cfg, locate(["screening"]) if locate else source)
+
+
+#: the paper's screening design, the only one ``run_order: paper`` can order (its Table 3)
+PAPER_SCREENING = {"factors": ["X1", "X2", "X3", "X4", "X5", "X6"], "generators": ["ABC", "BCD"]}
 
 
 def _check_screening_points(cfg, source) -> None:
     from . import pipeline
     from .specimen.puncture import BondParams
 
-    table = pipeline.screening_table(cfg)
+    sc = cfg["screening"]
+    names = [f["name"] for f in cfg["factors"]]
+    if sc["run_order"] == "paper" and (names != PAPER_SCREENING["factors"]
+                                       or list(sc["generators"]) != PAPER_SCREENING["generators"]):
+        raise PlugcalError(f"{source}: screening.run_order: 'paper' orders the paper's design only "
+                           f"(factors {', '.join(PAPER_SCREENING['factors'])}, generators "
+                           f"{', '.join(PAPER_SCREENING['generators'])}); got factors {', '.join(names)}, "
+                           f"generators {', '.join(sc['generators'])}: use run_order standard or random")
+    try:
+        table = pipeline.screening_table(cfg)
+    except PlugcalError as exc:
+        raise PlugcalError(f"{source}: screening.generators: {exc}") from None
     for run in table["run"]:
         BondParams.from_mapping(pipeline.point_of(table, cfg, int(run)),
                                 where=f"{source}: screening run {int(run)}")

@@ -513,3 +513,20 @@ cases:
     workflow: [user.yaml]
     files: {user.yaml: "- seed\n"}
     expect: "user.yaml: the config must be a mapping"
+  - id: workflow-paper-order-other-fraction
+    workflow: [user.yaml]
+    files: {user.yaml: {base_file: config/quick.yaml, set: {screening: {generators: [ABC]}}}}
+    expect: "screening.run_order: 'paper' orders the paper's design only"
+  - id: workflow-generator-bad-letter
+    workflow: [user.yaml]
+    files: {user.yaml: {base_file: config/quick.yaml, set: {screening: {generators: [ABZ, BCD], run_order: standard}}}}
+    expect: "screening.generators: generator 'ABZ'"
+  - id: workflow-parameter-without-factor
+    workflow: [user.yaml]
+    files: {user.yaml: {base_file: config/quick.yaml, set: {factors: [
+      {name: X1, key: contact_radius, low: 1.2e-3, high: 2.0e-3, unit: m},
+      {name: X2, key: normal_stiffness, low: 1.0e+6, high: 8.0e+6, unit: N/m^3},
+      {name: X3, key: tangential_stiffness, low: 1.0e+6, high: 8.0e+6, unit: N/m^3},
+      {name: X4, key: critical_normal_stress, low: 2200.0, high: 3000.0, unit: Pa},
+      {name: X5, key: critical_tangential_stress, low: 2200.0, high: 3000.0, unit: Pa}]}}}
+    expect: "factors: no factor sets the bond parameter bond_radius"
