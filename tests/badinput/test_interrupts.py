@@ -103,3 +103,19 @@ def test_killed_runs_temporary_is_removed_by_the_next_run(tmp_path):
     assert done.returncode == 0, done.stderr
     assert _temporaries(tmp_path) == []
     assert (tmp_path / "out" / "summary.json").is_file()
+
+
+def test_workflow_job_interrupt_is_one_line_in_its_log(tmp_path):
+    # a DEM job stopped by Snakemake (SIGTERM): exit 130, its log ends 'plugcal: interrupted'
+    from types import SimpleNamespace
+
+    from plugcal.workflow_step import logged
+
+    log = tmp_path / "job.log"
+    with pytest.raises(SystemExit) as stop:
+        with logged(SimpleNamespace(log=[str(log)])):
+            signal.raise_signal(signal.SIGTERM)
+    assert stop.value.code == 130
+    assert log.read_text().strip().splitlines()[-1] == "plugcal: interrupted"
+    assert "Traceback" not in log.read_text()
+    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL      # the handler is restored
