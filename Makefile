@@ -1,4 +1,6 @@
 # Two entry points for a fresh machine: `make reproduce` and `make test`.
+# reproduce and quick check the config files first (plugcal.config): Snakemake's own reader
+# names neither the file nor the line of malformed YAML.
 # Both create .venv from pyproject.toml when it is missing or older than it.
 PY      ?= python3
 VENV    := .venv
@@ -24,9 +26,11 @@ $(STAMP): pyproject.toml
 venv: $(STAMP)
 
 reproduce: $(STAMP)
+	$(BIN)/python -m plugcal.config config/config.yaml $(CONFIG)
 	$(BIN)/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile $(CONFIG)
 
 quick: $(STAMP)
+	$(BIN)/python -m plugcal.config config/config.yaml config/quick.yaml
 	$(BIN)/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config/quick.yaml
 
 lint: $(STAMP)
