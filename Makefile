@@ -10,12 +10,13 @@ CORES   ?= all
 CONFIG  ?= config/config.yaml
 export PLUGCAL_NUMBA_CACHE ?= $(CURDIR)/.numba_cache
 
-.PHONY: reproduce quick test lint venv clean help publish
+.PHONY: reproduce quick test test-fast lint venv clean help publish
 
 help:
 	@echo "make reproduce   end-to-end calibration on $(CONFIG) -> reports/calibration_report.html"
 	@echo "make quick       the same on config/quick.yaml (small block, minutes)"
 	@echo "make test        install what is missing, then run the whole test suite"
+	@echo "make test-fast   the suite without the slow, workflow and SLURM tests (the edit loop)"
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -38,6 +39,10 @@ lint: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# The edit loop (under 2 minutes): the markers are declared in pyproject.toml.
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow and not workflow and not slurm"
 
 # Copy the small result tables of a finished run next to the report, with provenance.
 PUBLISH := reports/results

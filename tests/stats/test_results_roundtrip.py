@@ -78,6 +78,7 @@ def test_quadratic_result_round_trips_and_predicts_to_the_last_digit(bbd_fit):
     assert loaded.levels == fitted.levels and loaded.alpha == fitted.alpha == 0.05
 
 
+@pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 def test_the_optimum_from_the_loaded_model_equals_the_optimum_from_the_fit(cfg, bbd_fit, optimised):
     """``optimise`` loads model.json instead of refitting: nothing changes, to the last digit,
     and it writes only its two declared outputs (no ``optimum.model.json`` any more)."""
@@ -210,6 +211,7 @@ def recomputed(cfg, bbd_fit, optimised, tmp_path_factory):
             "optimum.json": json.loads((optimised / "optimum.json").read_text())}
 
 
+@pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_agree_with_the_published_files(recomputed, name):
     """The fits go through BLAS (X'X and its inverse), whose last digits depend on the CPU's
@@ -228,6 +230,7 @@ def test_the_least_squares_results_agree_with_the_published_files(recomputed, na
     assert worst([d for d in differ if d[0].startswith("/chosen")]) < 1e-13
 
 
+@pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_equal_the_published_files_to_the_last_digit(recomputed, bbd_fit, name):
     """Where this CPU's BLAS reproduces the published coefficients bit for bit, every digit of
@@ -240,6 +243,7 @@ def test_the_least_squares_results_equal_the_published_files_to_the_last_digit(r
     assert recomputed[name] == read(name)
 
 
+@pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 def test_the_published_calibrated_set_at_its_printed_precision(recomputed):
     """The README's numbers: X1 = 1.330 mm, X6 = 1.321 mm, X5 = 2303 Pa, adjusted R^2 0.989,
     lack of fit p = 0.51."""

@@ -1,0 +1,40 @@
+"""Suite-wide test selection for ``make test-fast``.
+
+``make test`` runs everything. ``make test-fast`` deselects the markers ``slow``,
+``workflow`` and ``slurm`` (``pyproject.toml``) to keep the edit loop under two minutes on
+the 2-core machine. The ``workflow`` and ``slurm`` tests carry their markers in their
+modules; the DEM tests below are marked ``slow`` here, in one list, because each takes
+several seconds of simulation (measured with ``pytest --durations``: 2–14 s each, 80 s
+together on a loaded machine) while the engine's quicker tests of the same code stay in
+the fast set. A node id without parameters marks every parametrisation.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+SLOW = (
+    # whole verification cases that run bonded chains and rotating pairs (10-14 s each)
+    "tests/dem/test_dem_verification.py::test_verification_case[cantilever]",
+    "tests/dem/test_dem_verification.py::test_verification_case[objectivity]",
+    "tests/dem/test_dem_verification.py::test_verification_case[bond_normal_stress]",
+    "tests/dem/test_dem_verification.py::test_verification_case[bond_pair]",
+    # the bond kernel against its one-bond reference and on two threads (1-10 s each)
+    "tests/dem/test_dem_bond_kernel.py::test_thread_count_changes_results_only_at_round_off",
+    "tests/dem/test_dem_bond_kernel.py::test_kernel_matches_the_one_bond_reference",
+    # whole puncture tests on the small block (2-8 s each)
+    "tests/specimen/test_specimen_puncture.py::test_shared_network_and_contact_lifetime",
+    "tests/specimen/test_specimen_puncture.py::test_cli_puncture_and_error_paths",
+    "tests/specimen/test_specimen_puncture.py::test_auto_step_reruns_smaller_when_the_stability_monitor_stops_it",
+    "tests/specimen/test_specimen_puncture.py::test_stiffer_or_stronger_bonds_raise_the_force",
+)
+
+
+def _is_slow(nodeid: str) -> bool:
+    return any(nodeid == s or (("[" not in s) and nodeid.startswith(s + "[")) for s in SLOW)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if _is_slow(item.nodeid):
+            item.add_marker(pytest.mark.slow)
