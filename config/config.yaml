@@ -81,3 +81,4 @@ optimise:
 verify:
   replicates: 3
   physical_csv: null           # optional CSV of physical replicate forces [N]
+  equivalence_margin: 0.05     # TOST margin relative to target_force (+-5 %)

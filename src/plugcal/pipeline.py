@@ -433,7 +433,8 @@ def optimise_stage(cfg, model_json, out_json, contour_png):
                              seed=int(cfg["seed"]), rule=opt["rule"])
     atomic_write_json(out_json, res.to_dict())
     atomic_write_bytes(contour_png, level_set_contours(model, float(cfg["target_force"]),
-                                                       chosen_coded=[res.chosen["coded"][f] for f in model.factors]))
+                                                       chosen_coded=[res.chosen["coded"][f] for f in model.factors],
+                                                       response_label="max puncture force [N]"))
 
 
 # ---------------------------------------------------------------- verification
@@ -458,15 +459,24 @@ def verify_design(cfg, optimum_json, out_csv, points_dir):
 
 
 def verify_ttest_stage(cfg, responses_csv, out_json):
-    """SPSS-style one-sample t-test of the replicates against the measured force."""
-    from .stats.verification import independent_ttest, one_sample_ttest, relative_error_percent
+    """SPSS-style one-sample t-test of the replicates against the measured force; beside it
+    the TOST equivalence test at ``verify.equivalence_margin``, the power of both tests, the
+    prediction interval for the mean of as many new specimens, and (with
+    ``verify.physical_csv``) the SPSS independent-samples test with its Welch row."""
+    from .stats.verification import (equivalence_test, independent_ttest, one_sample_ttest,
+                                     prediction_interval_of_mean, relative_error_percent,
+                                     verification_power)
 
     data = pd.read_csv(responses_csv)
     sims = data[RESPONSE].to_numpy()
     target = float(cfg["target_force"])
+    alpha, margin = alpha_of(cfg), float(cfg["verify"]["equivalence_margin"])
     out = {"replicates": sims.tolist(), "mean_n": float(sims.mean()), "target_n": target,
            "relative_error_percent": relative_error_percent(target, float(sims.mean())),
-           "one_sample": one_sample_ttest(sims, target, confidence=1.0 - alpha_of(cfg)).to_dict()}
+           "one_sample": one_sample_ttest(sims, target, confidence=1.0 - alpha).to_dict(),
+           "equivalence": equivalence_test(sims, target, margin, alpha).to_dict(),
+           "power": verification_power(sims, target, margin, alpha).to_dict(),
+           "prediction_interval": prediction_interval_of_mean(sims, confidence=1.0 - alpha)}
     phys = cfg["verify"].get("physical_csv")
     if phys:
         measured = pd.read_csv(phys).iloc[:, 0].to_numpy(float)

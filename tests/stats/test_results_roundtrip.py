@@ -187,7 +187,10 @@ def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, 
     pipeline.verify_design(cfg, PUBLISHED / "optimum.json", tmp_path / "verify.csv", tmp_path / "v")
     assert pd.read_csv(tmp_path / "verify.csv").equals(pd.read_csv(PUBLISHED / "verify_design.csv"))
     pipeline.verify_ttest_stage(cfg, PUBLISHED / "verify_responses.csv", tmp_path / "ttest.json")
-    assert json.loads((tmp_path / "ttest.json").read_text()) == read("ttest.json")
+    fresh = json.loads((tmp_path / "ttest.json").read_text())
+    # the published file predates the equivalence test, power and prediction interval (issue 22)
+    assert {k: fresh[k] for k in read("ttest.json")} == read("ttest.json")
+    assert set(fresh) - set(read("ttest.json")) == {"equivalence", "power", "prediction_interval"}
 
 
 def _floats_differ(a, b, path=""):

@@ -1,4 +1,5 @@
-"""Verification statistics: relative error (paper Eq. 1) and SPSS-style t-tests.
+"""Verification statistics: relative error (paper Eq. 1), SPSS-style t-tests, and what they
+can show: a TOST equivalence test, the power of both tests, a prediction interval.
 
 SPSS One-Sample T Test: t = (mean - mu0)/(s/sqrt(n)), df = n-1, Sig. (2-tailed), Mean
 Difference and the CI *of the difference*. SPSS Independent-Samples T Test: Levene's test
@@ -30,8 +31,20 @@ def _sample(values, what: str, min_n: int = 2) -> np.ndarray:
     return x
 
 
+class _Flat:
+    """``to_dict`` / ``from_dict`` for a dataclass of plain fields (the JSON of ttest.json)."""
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: Mapping):
+        """Rebuild the object from :meth:`to_dict` output (its part of ``results/verify/ttest.json``)."""
+        return cls(**{f.name: d[f.name] for f in fields(cls)})
+
+
 @dataclass
-class OneSampleTTest:
+class OneSampleTTest(_Flat):
     """SPSS "One-Sample Test" table (plus the "One-Sample Statistics" line).
 
     Attributes
@@ -61,14 +74,6 @@ class OneSampleTTest:
     ci_high: float
     confidence: float
     relative_error_percent: float
-
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, d: Mapping) -> "OneSampleTTest":
-        """Rebuild the test from :meth:`to_dict` output (``one_sample`` of ``results/verify/ttest.json``)."""
-        return cls(**{f.name: d[f.name] for f in fields(cls)})
 
     def summary(self) -> str:
         """The test as text, in SPSS's One-Sample Statistics and One-Sample Test fields."""
@@ -212,6 +217,186 @@ def p_value_for_sd(mean: float, test_value: float, n: int, sd: float) -> float:
     return float(2 * stats.t.sf(abs(t), n - 1))
 
 
+# ---------------------------------------------------------------- equivalence, power, prediction
+@dataclass
+class EquivalenceTest(_Flat):
+    """TOST equivalence test of the replicates' mean against a reference (Schuirmann 1987).
+
+    H0: mean <= low or mean >= high; H1: low < mean < high, with
+    low, high = reference * (1 -/+ margin). Equivalence is shown at level ``alpha`` when both
+    one-sided tests reject, i.e. when the (1 - 2 alpha) CI of the mean lies inside (low, high).
+    Computed with :meth:`statsmodels.stats.weightstats.DescrStatsW.ttost_mean`.
+
+    Attributes
+    ----------
+    reference : float
+        Value the mean is tested against [N].
+    margin : float
+        Relative equivalence margin (0.05 = +-5 % of ``reference``) [-].
+    low, high : float
+        Equivalence bounds of the mean [N].
+    n, df : int
+        Replicates and degrees of freedom (n - 1).
+    mean : float
+        Sample mean [N].
+    t_lower, p_lower : float
+        One-sided test of H0: mean <= low (t [-], p [-]).
+    t_upper, p_upper : float
+        One-sided test of H0: mean >= high.
+    p_value : float
+        max(p_lower, p_upper), the TOST p-value [-].
+    ci_low, ci_high : float
+        (1 - 2 alpha) CI of the mean [N].
+    alpha : float
+    equivalent : bool
+        p_value < alpha.
+    """
+
+    reference: float
+    margin: float
+    low: float
+    high: float
+    n: int
+    df: int
+    mean: float
+    t_lower: float
+    p_lower: float
+    t_upper: float
+    p_upper: float
+    p_value: float
+    ci_low: float
+    ci_high: float
+    alpha: float
+    equivalent: bool
+
+
+def equivalence_test(values: Sequence[float], reference: float, margin: float = 0.05,
+                     alpha: float = 0.05) -> EquivalenceTest:
+    """TOST of the mean of ``values`` [N] against ``reference`` [N] at +-``margin`` (relative).
+
+    Raises
+    ------
+    PlugcalError
+        Fewer than 2 values, non-finite values, zero spread, or a margin not in (0, 1).
+    """
+    from statsmodels.stats.weightstats import DescrStatsW
+
+    x = _sample(values, "equivalence test")
+    if not 0.0 < margin < 1.0:
+        raise PlugcalError(f"equivalence test: the margin must be in (0, 1), got {margin}")
+    if float(x.std(ddof=1)) == 0.0:
+        raise PlugcalError("equivalence test: the replicates are identical (zero standard deviation)")
+    low, high = float(reference) * (1.0 - margin), float(reference) * (1.0 + margin)
+    lo, hi = sorted((low, high))
+    d = DescrStatsW(x)
+    p, (t1, p1, df1), (t2, p2, _) = d.ttost_mean(lo, hi)
+    ci_low, ci_high = d.tconfint_mean(alpha=2.0 * alpha)
+    return EquivalenceTest(reference=float(reference), margin=float(margin), low=lo, high=hi, n=len(x),
+                           df=int(df1), mean=float(x.mean()), t_lower=float(t1), p_lower=float(p1),
+                           t_upper=float(t2), p_upper=float(p2), p_value=float(p), ci_low=float(ci_low),
+                           ci_high=float(ci_high), alpha=float(alpha), equivalent=bool(p < alpha))
+
+
+def tost_power(difference: float, sd: float, n: int, margin: float, alpha: float = 0.05) -> float:
+    """Exact power of the one-sample TOST: the probability [-] that n replicates with true mean
+    difference ``difference`` [N] and SD ``sd`` [N] show equivalence within +-``margin`` [N].
+
+    P = E_s[ Phi((margin - difference - t s/sqrt(n)) / (sd/sqrt(n)))
+             - Phi((-margin - difference + t s/sqrt(n)) / (sd/sqrt(n))) ]^+,
+    t = t(1 - alpha, n - 1), integrated over the distribution of the sample SD s
+    ((n - 1) s^2 / sd^2 ~ chi^2(n - 1)); Owen's (1965) formulation. Cross-checked in the tests
+    against the approximation P1 + P2 - 1 from :class:`statsmodels.stats.power.TTestPower`.
+    """
+    from scipy import integrate
+
+    df = n - 1
+    if df < 1 or sd <= 0 or margin <= 0:
+        raise PlugcalError("TOST power: needs n >= 2, sd > 0 and margin > 0")
+    tq = stats.t.ppf(1.0 - alpha, df)
+    se = sd / np.sqrt(n)
+
+    def integrand(q):  # q = chi^2(df) variate; s = sd sqrt(q/df)
+        half = margin - tq * sd * np.sqrt(q / df) / np.sqrt(n)
+        if half <= 0:
+            return 0.0
+        inside = stats.norm.cdf((half - difference) / se) - stats.norm.cdf((-half - difference) / se)
+        return inside * stats.chi2.pdf(q, df)
+
+    q_max = df * (margin * np.sqrt(n) / (tq * sd)) ** 2  # beyond it the acceptance region is empty
+    value, _ = integrate.quad(integrand, 0.0, q_max, limit=200)
+    return float(min(max(value, 0.0), 1.0))
+
+
+@dataclass
+class VerificationPower(_Flat):
+    """Power of the verification's two tests at the observed SD.
+
+    Attributes
+    ----------
+    n : int
+        Replicates.
+    sd : float
+        SD assumed for the replicates: the sample SD [N].
+    margin : float
+        The difference of interest, the equivalence margin in newtons [N].
+    alpha : float
+    ttest_power : float
+        Probability that the two-sided one-sample t-test rejects equality when the true mean is
+        ``margin`` away from the reference (``statsmodels.stats.power.TTestPower``) [-].
+    tost_power : float
+        Probability that the TOST shows equivalence when the true mean equals the reference
+        (:func:`tost_power`) [-].
+    n_for_tost_power_80 : int or None
+        Replicates needed for 80 % TOST power at this SD (None beyond 1000).
+    """
+
+    n: int
+    sd: float
+    margin: float
+    alpha: float
+    ttest_power: float
+    tost_power: float
+    n_for_tost_power_80: int | None
+
+
+def verification_power(values: Sequence[float], reference: float, margin: float = 0.05,
+                       alpha: float = 0.05) -> VerificationPower:
+    """Power of the t-test and of the TOST for the replicates ``values`` [N] (SD = sample SD)."""
+    from statsmodels.stats.power import TTestPower
+
+    x = _sample(values, "verification power")
+    n, sd = len(x), float(x.std(ddof=1))
+    delta = abs(float(reference)) * margin
+    if sd == 0.0:
+        raise PlugcalError("verification power: the replicates are identical (zero standard deviation)")
+    t_pow = float(TTestPower().power(effect_size=delta / sd, nobs=n, alpha=alpha, alternative="two-sided"))
+    needed = next((m for m in range(2, 1001) if tost_power(0.0, sd, m, delta, alpha) >= 0.8), None)
+    return VerificationPower(n=n, sd=sd, margin=delta, alpha=float(alpha), ttest_power=t_pow,
+                             tost_power=tost_power(0.0, sd, n, delta, alpha), n_for_tost_power_80=needed)
+
+
+def prediction_interval_of_mean(values: Sequence[float], n_new: int | None = None,
+                                confidence: float = 0.95) -> dict:
+    """Prediction interval [N] for the mean of ``n_new`` future replicates (default: as many
+    as given): mean +- t(1 - alpha/2, n - 1) s sqrt(1/n + 1/n_new) (Hahn & Meeker, Statistical
+    Intervals, 1991, sec. 4.7).
+
+    Returns
+    -------
+    dict
+        ``mean, sd, n, n_new, confidence, low, high`` (N where dimensional).
+    """
+    x = _sample(values, "prediction interval")
+    n = len(x)
+    m = n if n_new is None else int(n_new)
+    if m < 1:
+        raise PlugcalError(f"prediction interval: n_new must be >= 1, got {m}")
+    mean, sd = float(x.mean()), float(x.std(ddof=1))
+    half = float(stats.t.ppf(0.5 + confidence / 2, n - 1) * sd * np.sqrt(1.0 / n + 1.0 / m))
+    return {"mean": mean, "sd": sd, "n": n, "n_new": m, "confidence": float(confidence),
+            "low": mean - half, "high": mean + half}
+
+
 @dataclass
 class VerificationResult:
     """Everything the verification stage reports.
@@ -296,6 +481,8 @@ def verify(simulated: Sequence[float], reference: float | None = None, physical:
 
 __all__ = [
     "VerificationResult", "verify",
+    "EquivalenceTest", "VerificationPower", "equivalence_test", "prediction_interval_of_mean", "tost_power",
+    "verification_power",
     "IndependentTTest", "OneSampleTTest", "TTestRow", "independent_ttest", "one_sample_ttest",
     "p_value_for_sd", "relative_error_percent", "sd_for_p_value",
 ]
