@@ -150,6 +150,52 @@ class FractionalFactorial:
                 chains["".join(combo)] = sorted(chain, key=lambda a: (len(a.lstrip("-")), a.lstrip("-")))
         return chains
 
+    def contrast_chains(self) -> list[list[str]]:
+        """The n - 1 estimable contrasts of the design, each as its complete alias chain.
+
+        One chain per non-empty product of the *base* letters (the 2^(k-p) - 1 columns of the
+        full factorial in the base factors), with every word aliased with it: the product
+        times each defining word. Words in a chain are shortest first (then alphabetical);
+        chains are ordered by their shortest word. For E = ABC, F = BCD (I = ABCE = BCDF =
+        ADEF) the chain of AD is ``["AD", "EF", "ABCF", "BCDE"]``: these effects share one
+        column of the design and cannot be told apart. A sign ``-`` means the word's column
+        is the negative of the chain's column (the other fraction).
+        """
+        base = [ch for ch in self.letters if ch not in self.generators]
+        words = self.defining_words()
+        chains = []
+        for r in range(1, len(base) + 1):
+            for combo in itertools.combinations(base, r):
+                eff = frozenset(combo)
+                chain = [(1, eff)] + [(s, eff ^ w) for s, w in words]
+                chain.sort(key=lambda sw: (len(sw[1]), sorted(sw[1])))
+                chains.append((tuple(combo), chain))
+        chains.sort(key=lambda c: (len(c[1][0][1]), sorted(c[1][0][1])))
+        return [[_word_str(s, w) for s, w in chain] for _, chain in chains]
+
+    def contrast_columns(self, coded: pd.DataFrame) -> pd.DataFrame:
+        """The columns of :meth:`contrast_chains` for the runs of ``coded`` (one coded -1/+1
+        column per factor name, any run order): column j is the product of the base factors
+        of chain j, times the sign that makes it the column of the chain's first word."""
+        base = [ch for ch in self.letters if ch not in self.generators]
+        name_of = dict(zip(self.letters, self.names))
+        out = {}
+        for chain in self.contrast_chains():
+            first = chain[0]
+            sign = -1.0 if first.startswith("-") else 1.0
+            # the base-letter product of this chain: the chain word over base letters only
+            base_word = next(w.lstrip("-") for w in chain if set(w.lstrip("-")) <= set(base))
+            w_sign = -1.0 if next(w for w in chain if w.lstrip("-") == base_word).startswith("-") else 1.0
+            col = np.prod([coded[name_of[ch]].to_numpy(float) for ch in base_word], axis=0)
+            out[first.lstrip("-")] = sign * w_sign * col
+        return pd.DataFrame(out, index=coded.index)
+
+    def chain_in_names(self, chain: Sequence[str], sep: str = "·") -> str:
+        """An alias chain written in the factor names: ``["AF", "DE"]`` -> ``"X1·X6 = X4·X5"``."""
+        name_of = dict(zip(self.letters, self.names))
+        return " = ".join(("-" if w.startswith("-") else "") + sep.join(name_of[ch] for ch in w.lstrip("-"))
+                          for w in chain)
+
     def natural(self, levels) -> pd.DataFrame:
         """The design in natural units given :class:`~plugcal.doe.coding.FactorLevels`."""
         return levels.frame_to_natural(self.coded)
