@@ -47,6 +47,96 @@ def _display(frame: pd.DataFrame, names) -> pd.DataFrame:
     return out
 
 
+# Column heads of the report's tables: words with units instead of the code names of the
+# CSV/JSON files (those stay as they are in results/ and reports/results*/).
+HEADS = {
+    "run": "run", "std_order": "standard order", "step": "step", "block_seed": "specimen seed",
+    "max_force_n": "max force [N]", "paper_max_force_n": "paper's max force [N]",
+    "ratio_ours_to_paper": "ours / paper [-]", "displacement_at_max_mm": "displacement at the peak [mm]",
+    "max_force_unsmoothed_n": "max force, unsmoothed [N]", "max_force_sampled_10hz_n": "max force, sampled at 10 Hz [N]",
+    "bonds_formed": "bonds formed", "bonds_broken": "bonds broken", "bonds_broken_at_max": "bonds broken at the peak",
+    "lost_particles": "particles lost", "lost_particles_at_max": "particles lost at the peak",
+    "dt_s": "time step [s]", "steps": "time steps", "dem_wall_s": "DEM wall time [s]",
+    "relative_error_percent": "relative error [%]", "packing_fraction": "packing fraction [-]",
+    "mean_coordination": "mean coordination number",
+    # SPSS one-sample test fields
+    "n": "n", "mean": "mean [N]", "std": "SD [N]", "se_mean": "SE of the mean [N]", "test_value": "test value [N]",
+    "t": "t", "df": "df", "sig_two_tailed": "P (two-tailed)", "mean_difference": "mean difference [N]",
+    "ci_low": "CI of the difference, low [N]", "ci_high": "CI of the difference, high [N]", "confidence": "confidence",
+    # optimiser
+    "Number": "number", "predicted": "predicted force [N]", "desirability": "desirability D [-]",
+    "distance_to_center": "distance to the centre (coded)",
+    # Minitab / Design-Expert fields, with units
+    "Adj SS": "Adj SS [N²]", "Adj MS": "Adj MS [N²]", "Effect": "Effect [N]", "Coef": "Coef [N]",
+    "SE Coef": "SE Coef [N]", "P-Value": "P", "Sum of Squares": "Sum of Squares [N²]", "Mean Square": "Mean Square [N²]",
+    "p-value": "P", "Std. Dev.": "Std. Dev. [N]", "Mean": "Mean [N]", "C.V. %": "C.V. [%]", "PRESS": "PRESS [N²]",
+    # the paper's tables (config/paper)
+    "source": "source", "sum_of_squares": "sum of squares [N²]", "mean_square": "mean square [N²]", "f_value": "F",
+    "p_value_printed": "P as printed", "p_value": "P", "p_qualifier": "P qualifier", "significance": "significance",
+    "coded_level": "coded level",
+    # audit and provenance
+    "decimals": "decimals printed", "particles": "particles", "restarts": "restarts",
+    "max_contact_stability": "largest contact ω·dt [-]", "particle_steps_per_s": "particle steps per second [1/s]",
+    "job_wall_s (benchmark)": "job wall time [s]", "max_rss_mb": "peak memory [MB]",
+}
+
+
+def is_p_value(head) -> bool:
+    """A p-value column (shown to 3 significant digits): ``P``, ``P (...)``, ``P as printed``."""
+    return str(head) == "P" or str(head).startswith(("P (", "P as "))
+
+
+def heads(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` with the column heads of :data:`HEADS`; ``X1_coded`` becomes ``X1 (coded)``."""
+    names = {c: HEADS.get(c, f"{c[:-6]} (coded)" if str(c).endswith("_coded") else c) for c in frame.columns}
+    return frame.rename(columns=names)
+
+
+def _table(sec, frame: pd.DataFrame, caption: str = "", formats: dict | None = None, numeric_text: bool = False, **kw):
+    """A report table: heads in words (:func:`heads`), p-values to 3 significant digits and,
+    with ``numeric_text``, cells that hold numbers as text (the audit's published and
+    recomputed values, read from CSV as text) as numbers."""
+    shown = heads(frame)
+    for c in shown.columns if numeric_text else ():
+        if not pd.api.types.is_numeric_dtype(shown[c]):
+            shown[c] = pd.Series([_as_number(v) for v in shown[c]], index=shown.index, dtype=object)
+    fm = {c: ".3g" for c in shown.columns if is_p_value(c)}
+    fm.update(formats or {})
+    return sec.table(shown, caption=caption, formats=fm, **kw)
+
+
+def _as_number(v):
+    """A text cell that is a decimal number (``"0.00018098882633280446"``) as a float; other
+    cells (``"<0.0001"``, words, integers written as text) as they are."""
+    if isinstance(v, str) and any(ch in v for ch in ".eE"):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+    return v
+
+
+def reversed_levels(levels) -> list[str]:
+    """Factors whose coded -1 is the higher natural value (``levels``: a ``FactorLevels``
+    mapping with ``names``, ``low``, ``high``): the path descended along them."""
+    return [n for n, lo, hi in zip(levels["names"], levels["low"], levels["high"]) if lo > hi]
+
+
+def reversed_levels_note(levels) -> str:
+    """One sentence for each table or figure in coded units whose levels run backwards, or ``""``."""
+    rev = reversed_levels(levels)
+    if not rev:
+        return ""
+    parts = []
+    for n, lo, hi in zip(levels["names"], levels["low"], levels["high"]):
+        if n in rev:
+            s, u = display_unit(n)
+            parts.append(f"{n}: low (-1) = {lo * s:g} {u}, high (+1) = {hi * s:g} {u}")
+    return ("Reversed coded levels: the ascent path descends along " + ", ".join(rev) + ", so the Box–Behnken "
+            "levels run from the higher value at -1 to the lower at +1 (" + "; ".join(parts) + "). A negative coded "
+            "coefficient of such a factor therefore means the force rises with its natural value.")
+
+
 def solutions_table(solutions: pd.DataFrame, factors) -> pd.DataFrame:
     """The optimiser's ranked solutions for the report: factor columns ``X1`` as ``X1
     (coded)``, ``X1_natural`` (SI) as ``X1 [mm]`` in display units, each where it was."""
@@ -72,15 +162,21 @@ def _png_curves(run_dirs, title) -> bytes:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
-    for d in run_dirs:
+    colours = plt.get_cmap("tab20" if len(run_dirs) > 10 else "tab10")
+    for k, d in enumerate(run_dirs):
         c = pd.read_csv(Path(d) / "force_displacement.csv")
         c = c[c["displacement_m"] >= 0]
-        ax.plot(c["displacement_m"] * 1e3, c["force_smoothed_n"], lw=0.8, label=Path(d).name)
+        ax.plot(c["displacement_m"] * 1e3, c["force_smoothed_n"], lw=0.8, color=colours(k % colours.N),
+                label=f"run {Path(d).name}")
     ax.set_xlabel("displacement after trigger [mm]")
     ax.set_ylabel("cone force (smoothed) [N]")
     ax.set_title(title)
-    if len(run_dirs) <= 6:
-        ax.legend(fontsize=7)
+    if run_dirs:  # every curve named; beside the axes when there are many
+        if len(run_dirs) <= 6:
+            ax.legend(fontsize=7)
+        else:
+            ax.legend(fontsize=6, ncol=2 if len(run_dirs) > 8 else 1, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                      title="design point", title_fontsize=7)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -149,6 +245,168 @@ def _time_step_row(spec, used, restarts) -> dict:
     return {"item": "time step", "value": f"auto per design point: {span}", "why": why}
 
 
+def verification_banner(tt: dict, alpha: float) -> str:
+    """The verification verdict in one paragraph (``tt``: ``results/verify/ttest.json``):
+    the relative error, the t-test with its power, the TOST equivalence result and the
+    prediction interval. A ``ttest.json`` written before these existed gives the t-test only."""
+    one = tt["one_sample"]
+    target = float(tt["target_n"])
+    verdict = "does not reject" if one["sig_two_tailed"] > alpha else "rejects"
+    text = (f"Verification: mean of {one['n']} specimens {tt['mean_n']:.3f} N against the target {target:.3f} N "
+            f"(relative error {tt['relative_error_percent']:.2f} %). The one-sample t-test {verdict} equality at "
+            f"α = {alpha:g} (p = {one['sig_two_tailed']:.3g})")
+    pw, eq = tt.get("power"), tt.get("equivalence")
+    if pw is None or eq is None:
+        return text + "."
+    m = 100 * eq["margin"]
+    power = (f"{pw['n']} specimens at their SD of {pw['sd']:.3g} N give it {100 * pw['ttest_power']:.2g} % power to "
+             f"detect a {m:g} % difference ({pw['margin']:.3g} N)")
+    if one["sig_two_tailed"] > alpha:
+        text += f", but {power}: not rejecting is {'weak' if pw['ttest_power'] < 0.8 else 'fair'} evidence. "
+    else:
+        text += f" ({power}). "
+    if eq["equivalent"]:
+        text += (f"The TOST equivalence test shows the mean within ±{m:g} % of the target "
+                 f"(p = {eq['p_value']:.3g}; {100 * (1 - 2 * eq['alpha']):.0f} % CI {eq['ci_low']:.3f}–{eq['ci_high']:.3f} N "
+                 f"inside {eq['low']:.3f}–{eq['high']:.3f} N).")
+    else:
+        text += (f"The TOST equivalence test does not show the mean within ±{m:g} % of the target "
+                 f"(p = {eq['p_value']:.3g}; {100 * (1 - 2 * eq['alpha']):.0f} % CI {eq['ci_low']:.3f}–{eq['ci_high']:.3f} N, "
+                 f"bounds {eq['low']:.3f}–{eq['high']:.3f} N; its power at this SD is {100 * pw['tost_power']:.2g} %")
+        text += (f", {pw['n_for_tost_power_80']} specimens would give 80 %)." if pw.get("n_for_tost_power_80") else ").")
+    pi = tt.get("prediction_interval")
+    if pi:
+        text += (f" The mean of {pi['n_new']} new specimens is predicted in {pi['low']:.3f}–{pi['high']:.3f} N "
+                 f"({100 * pi['confidence']:.0f} % prediction interval).")
+    return text
+
+
+def verification_tables(tt: dict) -> list[tuple[pd.DataFrame, str]]:
+    """``(frame, caption)`` for each verification table beside the SPSS one-sample test:
+    the equivalence test, the power of both tests, the prediction interval and, with physical
+    replicates, the independent-samples test (pooled and Welch rows)."""
+    out = []
+    eq = tt.get("equivalence")
+    if eq:
+        out.append((pd.DataFrame([{
+            "margin [%]": 100 * eq["margin"], "lower bound [N]": eq["low"], "upper bound [N]": eq["high"],
+            "t (mean > lower)": eq["t_lower"], "P (mean > lower)": eq["p_lower"], "t (mean < upper)": eq["t_upper"],
+            "P (mean < upper)": eq["p_upper"], "P (TOST)": eq["p_value"], "df": eq["df"],
+            f"{100 * (1 - 2 * eq['alpha']):.0f} % CI of the mean, low [N]": eq["ci_low"],
+            f"{100 * (1 - 2 * eq['alpha']):.0f} % CI of the mean, high [N]": eq["ci_high"],
+            "equivalent": eq["equivalent"]}]),
+            f"TOST equivalence test (Schuirmann 1987; statsmodels ttost_mean) of the mean against the target "
+            f"±{100 * eq['margin']:g} % (verify.equivalence_margin), at α = {eq['alpha']:g}."))
+    pw = tt.get("power")
+    if pw:
+        out.append((pd.DataFrame([{
+            "specimens": pw["n"], "SD assumed [N]": pw["sd"], "difference of interest [N]": pw["margin"],
+            "t-test power [%]": 100 * pw["ttest_power"], "TOST power [%]": 100 * pw["tost_power"],
+            "specimens for 80 % TOST power": pw["n_for_tost_power_80"]}]),
+            "Power at the replicates' own SD: the t-test's probability of rejecting equality when the true mean is "
+            "off by the margin (statsmodels TTestPower), and the TOST's probability of showing equivalence when "
+            "the true mean is the target (exact, Owen's integral)."))
+    pi = tt.get("prediction_interval")
+    if pi:
+        out.append((pd.DataFrame([{"new specimens": pi["n_new"], "mean [N]": pi["mean"], "SD [N]": pi["sd"],
+                                   "low [N]": pi["low"], "high [N]": pi["high"], "confidence": pi["confidence"]}]),
+                    f"Prediction interval for the mean of {pi['n_new']} new specimens at the calibrated point "
+                    "(mean ± t s √(1/n + 1/m))."))
+    ind = tt.get("independent")
+    if ind:
+        rows = [{"test": r["label"], "t": r["t"], "df": r["df"], "P (two-tailed)": r["sig_two_tailed"],
+                 "mean difference [N]": r["mean_difference"], "SE of the difference [N]": r["se_difference"],
+                 "CI low [N]": r["ci_low"], "CI high [N]": r["ci_high"]}
+                for r in (ind["equal_variances_assumed"], ind["equal_variances_not_assumed"])]
+        out.append((pd.DataFrame(rows),
+                    f"Independent-samples test, {ind['n1']} simulations against {ind['n2']} physical replicates "
+                    f"(mean {ind['mean2']:.3f} N, SD {ind['std2']:.3f} N); Levene F = {ind['levene_f']:.3g}, "
+                    f"P = {ind['levene_sig']:.3g}. The Welch row (equal variances not assumed) is the one to read."))
+    return out
+
+
+def screening_diagnostics(sec, cfg: dict, scr: pd.DataFrame, an: dict, path: dict, alpha: float, figures) -> None:
+    """Under Table 4: the alias chains of the screening fraction, every contrast's effect
+    with Lenth's PSE and margins of error (and the half-normal plot), the share of the error
+    term each aliased chain carries, the analysis on log force, and why each factor of the
+    ascent goes forward (``scr``: screening responses; ``an``: ``anova.json``; ``path``:
+    ``path.json``)."""
+    from ..doe.factorial import fractional_factorial
+    from ..stats.lenth import error_shares, lenth_pse, saturated_effects
+    from ..stats.screening import screening_anova
+
+    names = [f["name"] for f in cfg["factors"]]
+    design = fractional_factorial(len(names), cfg["screening"]["generators"], names=names)
+    gens = ", ".join(f"{names[design.letters.index(k)]} = "
+                     + "·".join(names[design.letters.index(c)] for c in w.lstrip("-")) for k, w in design.generators.items())
+    chains = design.contrast_chains()
+    model = set(design.letters)
+    rows = [{"contrast": k + 1, "alias chain (words up to 3 factors)": design.chain_in_names(
+                 [w for w in c if len(w.lstrip("-")) <= 3] or c[:1]),
+             "in the model": "yes" if c[0].lstrip("-") in model else "no (error term)"}
+            for k, c in enumerate(chains)]
+    _table(sec, pd.DataFrame(rows), caption=(
+        f"Alias chains of the 2^({len(names)}-{len(design.generators)}) screening fraction, generators {gens} "
+        f"(screening.generators {list(cfg['screening']['generators'])}); defining relation "
+        f"I = {design.chain_in_names(design.defining_relation().split(' = ')[1:])}. Each row is one column of the "
+        "16-run design: the effects of a chain cannot be told apart. The main-effects model fits the six main-effect "
+        "chains; the other nine make up its error term."))
+
+    coded = scr[[f"{n}_coded" for n in names]].rename(columns=lambda c: c[: -len("_coded")])
+    eff = saturated_effects(design, coded, scr["max_force_n"])
+    lenth = lenth_pse(eff["effect"], alpha)
+    eff["beyond ME"] = eff["abs_effect"] > lenth.me
+    eff["beyond SME"] = eff["abs_effect"] > lenth.sme
+    labels = [c.split(" = ")[0] for c in eff["chain"]]
+    sec.figure(figures.half_normal_plot(labels, eff["effect"], lenth.pse, lenth.me, lenth.sme),
+               caption=(f"Half-normal plot of all {lenth.m} effects of the saturated model (each point a chain, labelled by "
+                        f"its shortest word), with Lenth's PSE = {lenth.pse:.3g} N, ME = {lenth.me:.3g} N and SME = "
+                        f"{lenth.sme:.3g} N (d = {lenth.df:g}, α = {alpha:g})."), width="60%")
+    _table(sec, eff[["chain", "effect", "beyond ME", "beyond SME"]].rename(columns={"chain": "alias chain", "effect": "effect [N]"}),
+           caption=(f"Every effect (mean at +1 minus mean at -1) beside Lenth's margins: ME = {lenth.me:.3g} N one at a "
+                    f"time, SME = {lenth.sme:.3g} N simultaneously."))
+    shares = error_shares(eff, sorted(model))
+    worst = shares.iloc[0]
+    sec.text(f"The error term of the main-effects ANOVA is the {len(shares)} non-model chains; the largest, "
+             f"{worst['chain']}, carries {100 * worst['error_share']:.0f} % of its sum of squares "
+             f"(effect {worst['effect']:.3g} N), the next {shares.iloc[1]['chain']} "
+             f"{100 * shares.iloc[1]['error_share']:.0f} %. An interaction in such a chain inflates the error and "
+             "hides main effects; the half-normal plot and Lenth's margins judge every effect without that error term.")
+
+    # the analysis on log force: a multiplicative model of the force
+    logged = coded.assign(log_force=np.log(scr["max_force_n"].to_numpy(float)))
+    lg = screening_anova(logged, names, "log_force", alpha=alpha, data_units="coded")
+    lin = pd.DataFrame(an["coefficients"]).set_index("Term")
+    lgc = lg.coefficients.set_index("Term")
+    both = pd.DataFrame([{"term": t, "T (force)": lin.loc[t, "T-Value"], "P (force)": lin.loc[t, "P-Value"],
+                          "T (log force)": lgc.loc[t, "T-Value"], "P (log force)": lgc.loc[t, "P-Value"],
+                          "effect on log force [-]": lgc.loc[t, "Effect"],
+                          "force ratio high/low [-]": float(np.exp(lgc.loc[t, "Effect"]))} for t in names])
+    _table(sec, both, caption=(
+        f"The screening ANOVA also on ln(max force): significant at α = {alpha:g} on force "
+        f"{', '.join(an['significant']) or 'none'}, on log force {', '.join(lg.significant) or 'none'}. "
+        "exp(effect) is the factor by which the force changes from the low to the high level."))
+
+    # why each factor of the ascent goes forward
+    moving = list(path.get("moving", []))
+    asc = cfg["ascent"]
+    ranking = [t for t in an["ranking"] if t in names]
+    why = []
+    for f in moving:
+        p = float(lin.loc[f, "P-Value"]) if f in lin.index else float("nan")
+        if asc.get("source") == "paper":
+            reason = "the paper's Table 5 factors (ascent.source: paper)"
+        elif p < alpha:
+            reason = f"significant (P = {p:.3g} < α = {alpha:g})"
+        else:
+            reason = (f"not significant (P = {p:.3g} ≥ α = {alpha:g}); it goes forward only through the rule "
+                      f"ascent.n_factors = {asc['n_factors']} (the {asc['n_factors']} largest |T|), as rank "
+                      f"{ranking.index(f) + 1 if f in ranking else '?'}")
+        why.append({"factor": f, "rank by |T|": ranking.index(f) + 1 if f in ranking else None, "P": p, "why it goes to the ascent": reason})
+    if why:
+        _table(sec, pd.DataFrame(why), caption="The factors of the steepest-ascent path and why each goes forward.")
+
+
 def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
     from ..stats.paper import load_paper_tables, paper_optimum_point
@@ -171,10 +429,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     chosen = opt["chosen"]["natural"]
     one = tt["one_sample"]
     alpha = float(cfg["screening"]["alpha"])  # the workflow's one significance level
-    verdict = "does not reject" if one["sig_two_tailed"] > alpha else "rejects"
-    page.note(f"Verification mean {tt['mean_n']:.3f} N against the target {target:.3f} N "
-              f"(relative error {tt['relative_error_percent']:.2f} %); the one-sample t-test "
-              f"{verdict} equality at α = {alpha:g} (p = {one['sig_two_tailed']:.3f}).")
+    page.note(verification_banner(tt, alpha), kind="ok" if tt.get("equivalence", {}).get("equivalent") else "warning")
 
     # ---------------------------------------------------------------- summary
     sec = page.section("Calibrated parameters")
@@ -188,7 +443,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
         rows.append({"factor": n, "parameter": f["key"], "unit": u, "ours": ours * s,
                      "paper": paper_point[f["key"]] * s,
                      "source (ours)": "optimum" if n in chosen else "mid-level"})
-    sec.table(pd.DataFrame(rows), caption="Ours beside the paper's optimum (its X2, X3, X6; the other factors at the mid-level of its Table 2).")
+    _table(sec, pd.DataFrame(rows), caption="Ours beside the paper's optimum (its X2, X3, X6; the other factors at the mid-level of its Table 2).")
 
     # ---------------------------------------------------------------- assumptions
     sec = page.section("Assumptions the paper left open")
@@ -222,7 +477,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
         srows.append(row)
     srows.append({"seed": "paper", "particles": counts["particles"], "packing_fraction": np.nan,
                   "mean_coordination": np.nan, "bonds at Rc=1.6 mm": counts["bonds"]})
-    sec.table(pd.DataFrame(srows), caption="Specimens: count, packing fraction, coordination and the bonds that form per contact radius, "
+    _table(sec, pd.DataFrame(srows), caption="Specimens: count, packing fraction, coordination and the bonds that form per contact radius, "
                                            f"beside the paper's {counts['particles']} particles / {counts['bonds']} bonds.")
     for d in runs:
         for png, cap in (("block.png", "Block and its bond network (Fig. 3 analogue)"),
@@ -245,7 +500,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     extra = [c for c in ("bonds_broken_at_max", "lost_particles_at_max", "dt_s") if c in merged]
     show = _display(merged[["run"] + names + ["max_force_n", "paper_max_force_n", "ratio_ours_to_paper",
                                               "bonds_formed", "bonds_broken"] + extra], names)
-    sec.table(show, caption="Our DEM response (max puncture force, N) beside the paper's EDEM value at the same design point; "
+    _table(sec, show, caption="Our DEM response (max puncture force, N) beside the paper's EDEM value at the same design point; "
                             "bonds broken and particles lost up to the force maximum, and the time step of each run.")
     ok = merged["paper_max_force_n"].notna()
     if ok.sum() >= 3:
@@ -258,20 +513,21 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- Table 4
     sec = page.section("Table 4: screening ANOVA (Minitab convention)")
     an = read_json(inputs["anova"])
-    sec.table(pd.DataFrame(an["anova"]), caption="Ours: main-effects model in coded units, adjusted SS.")
-    sec.table(pd.DataFrame(an["coefficients"]), caption="Ours: effects and coded coefficients.")
-    sec.table(paper.table4, caption="Paper Table 4 as printed.")
+    _table(sec, pd.DataFrame(an["anova"]), caption="Ours: main-effects model in coded units, adjusted SS.")
+    _table(sec, pd.DataFrame(an["coefficients"]), caption="Ours: effects and coded coefficients.")
+    _table(sec, paper.table4, caption="Paper Table 4 as printed.")
     sec.text(f"Significant here (α = {an['alpha']}): {', '.join(an['significant']) or 'none'}; ranking by |T|: {', '.join(an['ranking'])}. "
              f"The paper found X2, X6 (p < 0.01) and X3 (p < 0.05).")
     sec.figure(Path(inputs["pareto"]).read_bytes(), caption="Pareto chart of standardised effects.", width="60%")
+    screening_diagnostics(sec, cfg, scr, an, read_json(inputs["path"]), alpha, figures)
 
     # ---------------------------------------------------------------- Table 5
     sec = page.section("Table 5: steepest ascent")
     asc = pd.read_csv(inputs["ascent"])
     asc["relative_error_percent"] = 100 * (asc["max_force_n"] - target).abs() / target
-    sec.table(_display(asc[["run"] + names + ["max_force_n", "relative_error_percent"]], names),
+    _table(sec, _display(asc[["run"] + names + ["max_force_n", "relative_error_percent"]], names),
               caption=f"Ours: path on {', '.join(best['moving'])}; best step {best['best']['step'] if 'step' in best['best'] else best['best']}.")
-    sec.table(_paper_display(paper.table5), caption="Paper Table 5.")
+    _table(sec, _paper_display(paper.table5), caption="Paper Table 5.")
     sec.figure(figures.ascent_path_chart(list(asc["run"]), list(asc["relative_error_percent"]),
                                          best=best["best"].get("step"), responses=list(asc["max_force_n"]),
                                          target=target, response_label="max force [N]"),
@@ -287,23 +543,29 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     t6 = pd.DataFrame({"factor": lv["names"], "unit": [display_unit(n)[1] for n in lv["names"]],
                        "low (-1)": np.asarray(lv["low"]) * scale, "high (+1)": np.asarray(lv["high"]) * scale})
     t6["centre (0)"] = 0.5 * (t6["low (-1)"] + t6["high (+1)"])
-    sec.table(t6, caption=f"Ours; {best['bbd'].get('note', '')}")
-    sec.table(_paper_display(paper.table6), caption="Paper Table 6.")
+    _table(sec, t6, caption=f"Ours; {best['bbd'].get('note', '')}")
+    reversed_note = reversed_levels_note(lv)
+    if reversed_note:
+        sec.note(reversed_note, kind="warning")
+    _table(sec, _paper_display(paper.table6), caption="Paper Table 6.")
     bbd = pd.read_csv(inputs["bbd"])
-    sec.table(_display(bbd, names), caption="Ours: Box–Behnken runs.")
-    sec.table(paper.table7, caption="Paper Table 7.")
+    _table(sec, _display(bbd, names), caption="Ours: Box–Behnken runs.")
+    _table(sec, paper.table7, caption="Paper Table 7.")
 
     # ---------------------------------------------------------------- Table 8
     sec = page.section("Table 8: quadratic model ANOVA (Design-Expert convention)")
-    sec.table(pd.DataFrame(model["anova"]), caption="Ours: Type III partial SS, coded factors.")
-    sec.table(pd.DataFrame([model["fit_statistics"]]), caption="Ours: fit statistics.")
-    sec.table(paper.table8, caption="Paper Table 8 as printed (see the replay audit for its inconsistencies).")
+    _table(sec, pd.DataFrame(model["anova"]), caption="Ours: Type III partial SS, coded factors.")
+    if reversed_note:
+        sec.note(reversed_note, kind="warning")
+    _table(sec, pd.DataFrame([model["fit_statistics"]]), caption="Ours: fit statistics.")
+    _table(sec, paper.table8, caption="Paper Table 8 as printed (see the replay audit for its inconsistencies).")
     sec.pre("Coded:  " + model["coded_equation"]["text"] + "\nActual: " + (model["actual_equation"] or {}).get("text", ""))
     if model.get("notes"):
         sec.note(" ".join(model["notes"]))
     fit = QuadraticResult.from_dict(model)  # the model fit_bbd wrote, not a second fit
     scale, units = surface_axes(lv["names"])
-    for label, png in figures.response_surfaces(fit, display_scale=scale, units=units, kind="surface"):
+    for label, png in figures.response_surfaces(fit, display_scale=scale, units=units, kind="surface",
+                                                response_label="max puncture force [N]"):
         sec.figure(png, caption=f"Response surface {label} (Fig. 4 analogue).", width="32%")
 
     # ---------------------------------------------------------------- optimum
@@ -313,11 +575,11 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
         scale, unit = display_unit(k)
         return f"{v * scale:.4g} {unit}"
 
-    sec.table(pd.DataFrame([{"factor": k, "coded": opt["chosen"]["coded"][k], "natural (SI)": v,
+    _table(sec, pd.DataFrame([{"factor": k, "coded": opt["chosen"]["coded"][k], "natural (SI)": v,
                              "natural": shown(k, v)} for k, v in chosen.items()]),
               formats={"natural (SI)": ".6g"},
               caption=f"Chosen by rule '{opt['chosen']['rule']}': predicted {opt['chosen']['predicted']:.4f} N, D = {opt['chosen']['desirability']:.3f}.")
-    sec.table(solutions_table(pd.DataFrame(opt["solutions"]).head(10), list(chosen)),
+    _table(sec, solutions_table(pd.DataFrame(opt["solutions"]).head(10), list(chosen)),
               caption="Ranked solutions (multi-start Nelder–Mead, deduplicated).")
     sec.figure(Path(inputs["level_set"]).read_bytes(), caption="The level set ŷ = target in coded units: every point on it is a D = 1 solution.", width="70%")
     if opt.get("notes"):
@@ -326,14 +588,14 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- verification
     sec = page.section("Verification (Fig. 5e analogue)")
     ver = pd.read_csv(inputs["verify"])
-    sec.table(ver[["run", "block_seed", "max_force_n", "max_force_unsmoothed_n", "max_force_sampled_10hz_n"]],
-              caption="Three DEM runs at the optimum, each on a specimen of a new seed.")
+    _table(sec, ver[["run", "block_seed", "max_force_n", "max_force_unsmoothed_n", "max_force_sampled_10hz_n"]],
+           caption=f"{len(ver)} DEM runs at the optimum, each on a specimen of a new seed.")
+    sec.note(verification_banner(tt, alpha))
     pv = paper.published["verification"]
-    sec.table(pd.DataFrame([one]), caption=f"One-sample t-test against the measured {target:g} N (SPSS fields). "
-                                           f"Paper: mean {pv['mean_n']:g} N, error {pv['relative_error_percent']:g} %, P = {pv['p_value']:g}.")
-    if "independent" in tt:
-        sec.table(pd.DataFrame(tt["independent"]["rows"]) if "rows" in tt["independent"] else pd.DataFrame([tt["independent"]]),
-                  caption="Independent-samples test against the physical replicates.")
+    _table(sec, pd.DataFrame([one]), caption=f"One-sample t-test against the measured {target:g} N (SPSS fields). "
+                                             f"Paper: mean {pv['mean_n']:g} N, error {pv['relative_error_percent']:g} %, P = {pv['p_value']:g}.")
+    for frame, caption in verification_tables(tt):
+        _table(sec, frame, caption=caption)
     sec.figure(figures.verification_chart(list(ver["max_force_n"]), target), caption="Simulated replicates beside the measured mean.", width="50%")
     verify_runs = [d for d in runs if "/verify/" in str(d)]
     sec.figure(_png_curves(verify_runs, "Verification runs"), caption="Force–displacement curves at the optimum.")
@@ -341,7 +603,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- the paper's optimum
     sec = page.section("Our DEM at the paper's optimum")
     po = read_json(Path(inputs["paper_optimum"]) / "result.json")
-    sec.table(pd.DataFrame([{
+    _table(sec, pd.DataFrame([{
         "max_force_n": po["max_force_n"], "max_force_unsmoothed_n": po["max_force_unsmoothed_n"],
         "max_force_sampled_10hz_n": po["max_force_sampled_10hz_n"],
         f"ratio to the measured {target:g} N": po["max_force_n"] / target,
@@ -360,18 +622,20 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     verdict_col = "verdict" if "verdict" in audit else audit.columns[-1]
     sec.text(f"{len(audit)} published numbers recomputed from the paper's own data; "
              f"{int((audit[verdict_col].astype(str) == 'agrees').sum())} agree to the printed precision. "
-             "Disagreements (highlighted) are explained in results/paper_replay/replay.html.")
+             "The disagreements are listed below, each with its explanation; the whole audit is in a run's "
+             "results/paper_replay/audit.csv and replay.html (plugcal replay-paper writes them too).")
     bad = audit[verdict_col].astype(str) == "disagrees"
-    sec.table(audit[bad], caption="Published numbers that do not agree with the paper's own data.")
+    _table(sec, audit[bad], numeric_text=True, highlight=[True] * int(bad.sum()),
+           caption="Published numbers that do not agree with the paper's own data (every row here disagrees, so every row is highlighted).")
 
     sec = page.section("Provenance")
-    sec.table(timings, caption=(
+    _table(sec, timings, caption=(
         "Time step and wall time per DEM job (result.json and Snakemake benchmark files). "
         "restarts: times the stability monitor stopped the run and it was rerun from the "
-        f"start at {RESTART_DT_FACTOR:g} x dt (dt_s is the step that completed); "
-        "max_contact_stability: the largest omega*dt of any contact in the run (the monitor's "
-        "limit is options.max_contact_stability); dem_wall_s: the puncture itself, every "
-        "attempt; job_wall_s: the whole job, loading and writing included."))
+        f"start at {RESTART_DT_FACTOR:g} x dt (the time step shown is the one that completed); "
+        "largest contact ω·dt: the largest omega*dt of any contact in the run (the monitor's "
+        "limit is options.max_contact_stability); DEM wall time: the puncture itself, every "
+        "attempt; job wall time: the whole job, loading and writing included."))
     sec.table(_versions(), caption=f"Software; git commit {_git_commit()}; machine {platform.node()} ({platform.machine()}).")
     sec.pre(yaml.safe_dump(json.loads(json.dumps(cfg)), sort_keys=False))
     return page.write(out_path)

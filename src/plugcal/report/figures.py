@@ -40,7 +40,7 @@ def pareto_chart(terms: Sequence[str], t_values: Sequence[float], t_critical: fl
     ax.barh([terms[i] for i in order], t[order], color=colors)
     ax.axvline(t_critical, color="#c33", ls="--", lw=1.2, label=f"t(1 - alpha/2, df) = {t_critical:.3f}")
     ax.legend(loc="lower right", fontsize=8)
-    ax.set_xlabel("Standardized effect |T|")
+    ax.set_xlabel("Standardized effect |T| [-]")
     ax.set_title(title or f"Pareto chart of the standardized effects (alpha = {alpha:g})", fontsize=10)
     return _png(fig)
 
@@ -51,7 +51,7 @@ def ascent_path_chart(steps: Sequence[int], relative_error_percent: Sequence[flo
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 3.6))
     ax.plot(steps, relative_error_percent, "o-", color="#c33", label="relative error e (%)")
-    ax.set_xlabel("Path step")
+    ax.set_xlabel("Path step (number)")
     ax.set_ylabel("Relative error e (%)", color="#c33")
     if best is not None:
         i = list(steps).index(best)
@@ -75,9 +75,13 @@ def _axis_label(name, levels, j, display_scale, units):
 
 
 def response_surfaces(model, display_scale: Mapping[str, float] | None = None, units: Mapping[str, str] | None = None,
-                      n: int = 41, kind: str = "contour") -> list[tuple[str, bytes]]:
+                      n: int = 41, kind: str = "contour", response_label: str | None = None) -> list[tuple[str, bytes]]:
     """One contour (``kind="contour"``) or 3-D surface (``"surface"``) per factor pair,
-    other factors at the centre. Returns ``[(pair label, png), ...]``."""
+    other factors at the centre. Returns ``[(pair label, png), ...]``.
+
+    ``response_label`` labels the z-axis (surface) or colour bar (contour) with its unit,
+    e.g. ``"max puncture force [N]"``; default the model's response name."""
+    zlabel = response_label or model.response
     plt = _plt()
     k = len(model.factors)
     out = []
@@ -100,12 +104,12 @@ def response_surfaces(model, display_scale: Mapping[str, float] | None = None, u
             fig = plt.figure(figsize=(5.5, 4.5))
             ax = fig.add_subplot(projection="3d")
             ax.plot_surface(xa, xb, Z, cmap="viridis", linewidth=0)
-            ax.set_zlabel(model.response)
+            ax.set_zlabel(zlabel)
         else:
             fig, ax = plt.subplots(figsize=(5.2, 4.2))
             cs = ax.contourf(xa, xb, Z, levels=15, cmap="viridis")
             ax.contour(xa, xb, Z, levels=15, colors="k", linewidths=0.3)
-            fig.colorbar(cs, ax=ax, label=model.response)
+            fig.colorbar(cs, ax=ax, label=zlabel)
         ax.set_xlabel(la)
         ax.set_ylabel(lb)
         others = [model.factors[m] for m in range(k) if m not in (i, j)]
@@ -115,9 +119,10 @@ def response_surfaces(model, display_scale: Mapping[str, float] | None = None, u
 
 
 def level_set_contours(model, target: float, chosen_coded: Sequence[float] | None = None, reference_coded: Sequence[float] | None = None,
-                       n: int = 61) -> bytes:
+                       n: int = 61, response_label: str | None = None) -> bytes:
     """The target level set y_hat = T in coded units: for 3 factors, slices of the first two
-    factors at several values of the third; for 2 factors a single panel."""
+    factors at several values of the third; for 2 factors a single panel. ``response_label``
+    (e.g. ``"max puncture force [N]"``) labels the colour bar; default the response name."""
     plt = _plt()
     k = len(model.factors)
     g = np.linspace(-1, 1, n)
@@ -152,7 +157,7 @@ def level_set_contours(model, target: float, chosen_coded: Sequence[float] | Non
         if ax is axes[0][0]:
             ax.set_ylabel(f"{model.factors[1]} (coded)")
         ax.set_title(f"{model.factors[2]} = {s:+.2f}" if s is not None else "", fontsize=9)
-    fig.colorbar(cs, ax=axes[0].tolist(), label=model.response, shrink=0.8)
+    fig.colorbar(cs, ax=axes[0].tolist(), label=response_label or model.response, shrink=0.8)
     marks = [m for m, p in (("* chosen", chosen_coded), ("x reference", reference_coded)) if p is not None]
     fig.suptitle(f"Level set {model.response} = {target:g} (red)" + "".join(f"; {m}" for m in marks)
                  + ("; further factors at the centre" if others_at_centre else ""), fontsize=10)
@@ -176,4 +181,38 @@ def verification_chart(simulated: Sequence[float], reference: float, physical_sd
     ax.set_xlim(-0.6, 1.6)
     ax.set_ylabel(f"{label} [{unit}]")
     ax.legend(fontsize=7)
+    return _png(fig)
+
+
+def half_normal_plot(labels: Sequence[str], effects: Sequence[float], pse: float, me: float, sme: float,
+                     unit: str = "N", title: str = "") -> bytes:
+    """Half-normal plot of the effects (Daniel 1959) with Lenth's (1989) PSE, ME and SME.
+
+    x: |effect| [``unit``]; y: half-normal quantile Phi^-1(0.5 + 0.5 (i - 0.5)/m) of the i-th
+    smallest [-]. Inactive effects lie near the line |effect| = PSE x quantile; ME and SME
+    are drawn as vertical lines; effects beyond ME are labelled in red.
+    """
+    from scipy import stats
+
+    plt = _plt()
+    e = np.abs(np.asarray(effects, float))
+    order = np.argsort(e, kind="stable")
+    m = len(e)
+    q = stats.norm.ppf(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.plot(e[order], q, "o", color="#36a", label="effects")
+    top = max(e.max(), sme) * 1.08
+    qq = np.linspace(0, q[-1] * 1.05, 20)
+    ax.plot(pse * qq, qq, "-", color="#888", lw=1, label=f"PSE = {pse:.3g} {unit} (slope 1/PSE)")
+    ax.axvline(me, color="#c90", ls="--", lw=1.2, label=f"ME = {me:.3g} {unit}")
+    ax.axvline(sme, color="#c33", ls=":", lw=1.4, label=f"SME = {sme:.3g} {unit}")
+    for rank, i in enumerate(order):
+        if rank >= m - 4 or e[i] > me:  # the largest few, and every effect beyond ME
+            ax.annotate(labels[i], (e[i], q[rank]), textcoords="offset points", xytext=(4, -3), fontsize=7,
+                        color="#c33" if e[i] > me else "#333")
+    ax.set_xlim(0, top)
+    ax.set_xlabel(f"|effect| [{unit}]")
+    ax.set_ylabel("half-normal quantile [-]")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(title or "Half-normal plot of the effects (Lenth's method)", fontsize=10)
     return _png(fig)
