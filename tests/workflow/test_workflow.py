@@ -68,6 +68,36 @@ def test_report_has_every_section(finished):
     assert "http://" not in html and "https://" not in html  # self-contained
 
 
+def test_the_fresh_report_fits_a_1280px_browser(finished):
+    """The report this run rendered, in headless chromium (tests/report/browser.py): nothing
+    wider than the 1280 px viewport outside a scrolling box, no dead internal link."""
+    sys.path.insert(0, str(REPO / "tests" / "report"))
+    from browser import assert_page_fits, chromium
+
+    with chromium() as driver:
+        got = assert_page_fits(driver, finished / "reports" / "calibration_report.html")
+    assert got["count"] == 0 and got["scrollWidth"] <= 1280
+
+
+def test_the_report_shows_the_verification_and_the_page_fixes(finished):
+    """Issue 22: the banner gives the t-test with its power and the TOST result; heads in
+    words; the reversed Box-Behnken levels explained; the audit rows it calls highlighted are."""
+    html = (finished / "reports" / "calibration_report.html").read_text()
+    tt = json.loads((finished / "results/verify/ttest.json").read_text())
+    assert {"equivalence", "power", "prediction_interval"} <= tt.keys()
+    assert f"{100 * tt['power']['ttest_power']:.2g} % power" in html
+    assert "TOST equivalence test" in html and f"p = {tt['equivalence']['p_value']:.3g}" in html
+    for code in ("<th>max_force_n</th>", "<th>sig_two_tailed</th>", "<th>bonds_broken_at_max</th>"):
+        assert code not in html, code
+    assert "<th>max force [N]</th>" in html and "<th>P (two-tailed)</th>" in html
+    best = json.loads((finished / "results/ascent/best.json").read_text())["bbd"]["levels"]
+    if any(lo > hi for lo, hi in zip(best["low"], best["high"])):
+        assert "Reversed coded levels" in html
+    assert 'class="tablebox"' in html
+    audit = pd.read_csv(finished / "results/paper_replay/audit.csv")
+    assert html.count('<tr class="hl">') == int((audit["verdict"] == "disagrees").sum()) > 0
+
+
 def test_stage_tables_are_consistent(finished):
     scr = pd.read_csv(finished / "results/screening/responses.csv")
     assert len(scr) == 16 and scr["max_force_n"].gt(0).all()

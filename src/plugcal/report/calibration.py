@@ -582,6 +582,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     _table(sec, solutions_table(pd.DataFrame(opt["solutions"]).head(10), list(chosen)),
               caption="Ranked solutions (multi-start Nelder–Mead, deduplicated).")
     sec.figure(Path(inputs["level_set"]).read_bytes(), caption="The level set ŷ = target in coded units: every point on it is a D = 1 solution.", width="70%")
+    if reversed_note:
+        sec.note(reversed_note, kind="warning")
     if opt.get("notes"):
         sec.note(" ".join(opt["notes"]))
 
