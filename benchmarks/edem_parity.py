@@ -16,12 +16,13 @@ Usage (two worker processes, one per core)::
     python benchmarks/edem_parity.py --settings edem --tables 7      # held out, once
 
 Results go to ``docs/data/edem_parity/<setting>_t<tables>.{csv,json}``; a point already run
-under the same setting (same switches, same point) is read back, not rerun.
+under the same switches is read back from ``results/parity/cache/``, not rerun.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 import sys
@@ -56,6 +57,12 @@ SETTINGS = {
                                   "dynamic_friction": "ignored"},
     "contact_shared_tray": {"bond_lifetime": "contact", "bond_network": "shared",
                             "support": "tray"},
+    "contact_shared_legacy_stress": {"bond_lifetime": "contact", "bond_network": "shared",
+                                     "normal_stress": "legacy_api"},
+    # no rolling resistance lets the base layer roll: the free block then escapes the
+    # cone, so that reading is tried with the block held in its tray cell too
+    "contact_shared_no_rolling_tray": {"bond_lifetime": "contact", "bond_network": "shared",
+                                       "dynamic_friction": "ignored", "support": "tray"},
 }
 
 KEYS = {"X1": "contact_radius", "X2": "normal_stiffness", "X3": "tangential_stiffness",
@@ -83,9 +90,19 @@ def _block(cfg):
     return block
 
 
+def _cache_path(point, switches) -> Path:
+    """Where one point's row under one set of switches is kept (results/parity/cache)."""
+    key = json.dumps({"point": point, "switches": switches}, sort_keys=True)
+    return ROOT / "results" / "parity" / "cache" / (hashlib.sha256(key.encode()).hexdigest()[:16] + ".json")
+
+
 def _run_point(args):
-    """One puncture (in a worker process): returns the paper_points row."""
+    """One puncture (in a worker process): returns the paper_points row (cached)."""
     point, switches = args
+    cache = _cache_path(point, switches)
+    if cache.is_file():
+        return json.loads(cache.read_text())
+    from plugcal.errors import PlugcalError
     from plugcal.specimen.puncture import BondParams, run_puncture
     from plugcal.specimen.setup import materials_from_config, puncture_spec_from_config
 
@@ -95,13 +112,27 @@ def _run_point(args):
     block = _block(cfg)
     params = BondParams(**{KEYS[f]: point[f] for f in KEYS})
     t0 = time.perf_counter()
-    res = run_puncture(block, params, spec, *materials_from_config(cfg))["result"]
-    return {**point, "ours_n": res["max_force_n"], "bonds_formed": res["bonds_formed"],
-            "bonds_broken_at_max": res["bonds_broken_at_max"],
-            "lost_particles": res["lost_particles"], "particles": res["particles"],
-            "max_force_smoothed_n": res["max_force_smoothed_n"],
-            "max_force_sampled_10hz_n": res["max_force_sampled_10hz_n"],
-            "dt_s": res["dt_s"], "wall_seconds": time.perf_counter() - t0}
+    try:
+        res = run_puncture(block, params, spec, *materials_from_config(cfg))["result"]
+    except PlugcalError as exc:
+        # a setting under which the block does not hold is a result too: record it
+        row = {**point, "ours_n": math.nan, "error": str(exc), "bonds_formed": 0,
+               "bonds_broken_at_max": 0, "lost_particles": 0, "particles": block.n,
+               "max_force_smoothed_n": math.nan, "max_force_sampled_10hz_n": math.nan,
+               "dt_s": math.nan, "wall_seconds": time.perf_counter() - t0}
+        print(f"  {switches or 'today'} {point}: failed: {exc}", flush=True)
+        return row
+    row = {**point, "ours_n": res["max_force_n"], "bonds_formed": res["bonds_formed"],
+           "bonds_broken_at_max": res["bonds_broken_at_max"],
+           "lost_particles": res["lost_particles"], "particles": res["particles"],
+           "max_force_smoothed_n": res["max_force_smoothed_n"],
+           "max_force_sampled_10hz_n": res["max_force_sampled_10hz_n"],
+           "dt_s": res["dt_s"], "wall_seconds": time.perf_counter() - t0}
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    cache.write_text(json.dumps(row))
+    print(f"  {switches or 'today'} {point}: {row['ours_n']:.3f} N, {row['wall_seconds']:.0f} s",
+          flush=True)
+    return row
 
 
 def summarise(df: pd.DataFrame) -> dict:
@@ -109,7 +140,12 @@ def summarise(df: pd.DataFrame) -> dict:
     the cost (median wall time of a point) and the median lost fraction."""
     from plugcal.stats.parity import parity_summary
 
-    out = parity_summary(df)
+    failed = df["ours_n"].isna()
+    if failed.all():
+        return {"points": int(len(df)), "failed": int(failed.sum()),
+                "error": str(df.get("error", pd.Series([""])).dropna().iloc[0])}
+    out = parity_summary(df[~failed])
+    out["failed"] = int(failed.sum())
     out["lost_fraction_median"] = float(np.median(df["lost_particles"] / df["particles"]))
     out["wall_seconds_median"] = float(df["wall_seconds"].median())
     return out
@@ -131,8 +167,9 @@ def run_setting(name: str, tables: list[int], jobs: int) -> tuple[pd.DataFrame, 
     by_point = {tuple(r[f] for f in factors): r for r in rows}
     out = pts.copy()
     for col in ("ours_n", "bonds_formed", "bonds_broken_at_max", "lost_particles", "particles",
-                "max_force_smoothed_n", "max_force_sampled_10hz_n", "dt_s", "wall_seconds"):
-        out[col] = [by_point[tuple(r[f] for f in factors)][col] for _, r in pts.iterrows()]
+                "max_force_smoothed_n", "max_force_sampled_10hz_n", "dt_s", "wall_seconds",
+                "error"):
+        out[col] = [by_point[tuple(r[f] for f in factors)].get(col) for _, r in pts.iterrows()]
     summary = {"setting": name, "switches": switches, "tables": tables, **summarise(out)}
     OUT.mkdir(parents=True, exist_ok=True)
     out.to_csv(csv, index=False)
@@ -140,17 +177,76 @@ def run_setting(name: str, tables: list[int], jobs: int) -> tuple[pd.DataFrame, 
     return out, summary
 
 
+def run_optimum(name: str) -> dict:
+    """Our force at the paper's calibrated set (its Design-Expert X2, X3, X6; the others at
+    Table 2's mid-level, as its verification ran them) under one setting, beside the
+    paper's EDEM verification mean."""
+    from plugcal.stats.paper import load_paper_tables, paper_optimum_point
+
+    paper = load_paper_tables()
+    cfg = _config()
+    by_key = paper_optimum_point(cfg, paper)
+    point = {f: by_key[k] for f, k in KEYS.items()}
+    row = _run_point((point, SETTINGS[name]))
+    mean = float(paper.published["verification"]["mean_n"])
+    out = {"setting": name, "switches": SETTINGS[name], "point": point,
+           "ours_n": row["ours_n"], "paper_edem_mean_n": mean, "ratio": row["ours_n"] / mean,
+           "lost_fraction": row["lost_particles"] / row["particles"],
+           "bonds_formed": row["bonds_formed"], "wall_seconds": row["wall_seconds"]}
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / f"{name}_optimum.json").write_text(json.dumps(out, indent=2) + "\n")
+    return out
+
+
+def study_table(tables="35") -> str:
+    """The study as a markdown table, one row per setting run on ``tables`` (from the
+    JSON files in ``docs/data/edem_parity``)."""
+    def fmt(v, spec=".2f"):
+        return "" if v is None else format(v, spec)
+
+    head = ("| setting | switches | r (log) fit set | median ratio T3 | median ratio T5 "
+            "| median ratio fit set | significant (T3 ANOVA) | bonds/particle | lost, max | "
+            "s/point |\n|---|---|---|---|---|---|---|---|---|---|")
+    rows = []
+    for path in sorted(OUT.glob(f"*_t{tables}.json")):
+        s = json.loads(path.read_text())
+        sw = ", ".join(f"{k}: {v}" for k, v in s["switches"].items()) or "(today)"
+        if "all" not in s:
+            rows.append(f"| {s['setting']} | {sw} | failed at every point: {s['error']} "
+                        "| | | | | | | |")
+            continue
+        rows.append(f"| {s['setting']} | {sw} | {fmt(s['all'].get('r_log'))} "
+                    f"| {fmt(s.get('table3', {}).get('median_ratio'))} "
+                    f"| {fmt(s.get('table5', {}).get('median_ratio'))} | {fmt(s['all']['median_ratio'])} "
+                    f"| {', '.join(s.get('significant', [])) or '-'} | {fmt(s['bonds_per_particle'], '.1f')} "
+                    f"| {fmt(100 * s['lost_fraction_max'], '.1f')} % | {fmt(s['wall_seconds_median'], '.0f')} |")
+    return "\n".join([head] + rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--settings", required=True, help="comma-separated names: " + ", ".join(SETTINGS))
+    ap.add_argument("--settings", help="comma-separated names: " + ", ".join(SETTINGS))
     ap.add_argument("--tables", default="3,5")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--table", action="store_true", help="print the study table of --tables and exit")
+    ap.add_argument("--optimum", action="store_true",
+                    help="run only the paper's calibrated set under each setting")
     a = ap.parse_args(argv)
+    if a.table:
+        print(study_table(a.tables.replace(",", "")))
+        return 0
+    if not a.settings:
+        ap.error("--settings is required")
     tables = [int(t) for t in a.tables.split(",")]
     for name in a.settings.split(","):
         if name not in SETTINGS:
             print(f"edem_parity: unknown setting {name!r}; one of {', '.join(SETTINGS)}", file=sys.stderr)
             return 2
+    if a.optimum:
+        with ProcessPoolExecutor(max_workers=a.jobs) as pool:
+            for out in pool.map(run_optimum, a.settings.split(",")):
+                print(json.dumps(out), flush=True)
+        return 0
     for name in a.settings.split(","):
         t0 = time.perf_counter()
         _, s = run_setting(name, tables, a.jobs)

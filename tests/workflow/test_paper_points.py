@@ -84,3 +84,19 @@ def test_collect_writes_one_row_per_published_point(tmp_path):
     assert 0.9 < s["table7"]["r_log"] < 1.0
     with pytest.raises(Exception, match="34 runs expected"):
         pipeline.collect_paper_points(dirs[:-1], csv, js)
+
+
+def test_the_page_shows_every_point_and_the_anova_beside_table4(tmp_path):
+    from plugcal.report.parity import render_paper_points_page
+
+    pts = pipeline.paper_points_table()
+    pts = pts.assign(ours_n=1.5 * pts["paper_n"], bonds_formed=11610, bonds_broken_at_max=7,
+                     lost_particles=0, particles=3961)
+    csv, js = tmp_path / "p.csv", tmp_path / "p.json"
+    pts.to_csv(csv, index=False)
+    js.write_text(json.dumps(parity_summary(pts)))
+    html = render_paper_points_page(csv, js, tmp_path / "p.html",
+                                    switches={"bond_lifetime": "contact"}).read_text()
+    assert "Our DEM at the paper&#39;s 39 EDEM points" in html or "Our DEM at the paper's 39 EDEM points" in html
+    assert "bond_lifetime = contact" in html and html.count("<tr") >= 39 + 4 + 6
+    assert "data:image/png;base64," in html and "&lt;0.0001**" in html   # Table 4's printed P
