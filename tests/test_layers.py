@@ -30,6 +30,8 @@ LAYERS = {
     "pipeline": 5,
     # config checks a config against the schema and the pipeline's designs: an entry point
     "cli": 6, "__main__": 6, "workflow_step": 6, "config": 6,
+    # the rerun triggers of the workflow's rules (workflow/rules/common.smk: code_of)
+    "workflow_code": 6,
 }
 ENTRY = 6
 #: layers whose modules may import each other: the small base modules (paper_data reads

@@ -98,52 +98,107 @@ def dem_puncture(smk):
 
 
 def step(smk):
-    """Dispatch a statistics/report step by ``params.step``."""
-    from . import pipeline as p
-
-    name = smk.params.step
+    """Run the entry point of the rule that called (``smk.rule``): one function below per
+    statistics or report rule, which :func:`plugcal.workflow_code.rule_code` traces."""
+    if smk.rule not in STEPS:
+        raise PlugcalError(f"no workflow entry point for rule {smk.rule!r}")
+    entry = globals()[smk.rule]     # by name: the trace of one rule reaches its function only
     cfg = getattr(smk.params, "cfg", {})
-    i, o = smk.input, smk.output
     with logged(smk) as say:
-        say(f"plugcal step: {name}")
-        if name == "screening_design":
-            p.screening_design(cfg, o.design)
-        elif name == "collect_responses":
-            p.collect_responses(i.design, list(i.runs), o[0])
-        elif name == "analyze_screening":
-            p.analyze_screening_stage(cfg, i.responses, o.anova, o.pareto)
-        elif name == "ascent_design":
-            p.ascent_design(cfg, i.anova, o.design, Path(o.points[0]).parent, o.path)
-        elif name == "select_best_step":
-            p.select_best_step(cfg, i.path, i.responses, o[0])
-        elif name == "bbd_design":
-            p.bbd_design(cfg, i.best, o.design, Path(o.points[0]).parent)
-        elif name == "fit_bbd":
-            p.fit_bbd_stage(cfg, i.best, i.responses, o[0])
-        elif name == "optimise":
-            p.optimise_stage(cfg, i.model, o.optimum, o.contour)
-        elif name == "verify_design":
-            p.verify_design(cfg, i.optimum, o.design, Path(o.points[0]).parent)
-        elif name == "verify_ttest":
-            p.verify_ttest_stage(cfg, i.responses, o[0])
-        elif name == "render_paper_points":
-            from .report.parity import render_paper_points_page
-            from .specimen.puncture import SWITCHES
-
-            switches = {k: v for k, v in cfg.get("puncture", {}).items() if k in SWITCHES}
-            render_paper_points_page(i.csv, i.summary, o[0], switches=switches)
-        elif name == "collect_paper_points":
-            p.collect_paper_points(list(i.runs), o.csv, o.summary,
-                                   alpha=float(cfg["screening"]["alpha"]))
-        elif name == "paper_replay":
-            from .report.replay import replay_paper
-
-            with output_policy("replay-paper"):
-                replay_paper(Path(o.audit).parent)
-        elif name == "render_report":
-            from .report.calibration import render_calibration_report
-
-            render_calibration_report(cfg, dict(i.items()), o[0])
-        else:
-            raise PlugcalError(f"unknown workflow step {name!r}")
+        say(f"plugcal step: {smk.rule}")
+        entry(cfg, smk.input, smk.output)
         say("done")
+
+
+def screening_design(cfg, i, o):
+    from .pipeline import screening_design as run
+
+    run(cfg, o.design)
+
+
+def collect_responses(cfg, i, o):
+    from .pipeline import collect_responses as run
+
+    run(i.design, list(i.runs), o[0])
+
+
+def analyze_screening(cfg, i, o):
+    from .pipeline import analyze_screening_stage
+
+    analyze_screening_stage(cfg, i.responses, o.anova, o.pareto)
+
+
+def ascent_design(cfg, i, o):
+    from .pipeline import ascent_design as run
+
+    run(cfg, i.anova, o.design, Path(o.points[0]).parent, o.path)
+
+
+def select_best_step(cfg, i, o):
+    from .pipeline import select_best_step as run
+
+    run(cfg, i.path, i.responses, o[0])
+
+
+def bbd_design(cfg, i, o):
+    from .pipeline import bbd_design as run
+
+    run(cfg, i.best, o.design, Path(o.points[0]).parent)
+
+
+def fit_bbd(cfg, i, o):
+    from .pipeline import fit_bbd_stage
+
+    fit_bbd_stage(cfg, i.best, i.responses, o[0])
+
+
+def optimise(cfg, i, o):
+    from .pipeline import optimise_stage
+
+    optimise_stage(cfg, i.model, o.optimum, o.contour)
+
+
+def verify_design(cfg, i, o):
+    from .pipeline import verify_design as run
+
+    run(cfg, i.optimum, o.design, Path(o.points[0]).parent)
+
+
+def verify_ttest(cfg, i, o):
+    from .pipeline import verify_ttest_stage
+
+    verify_ttest_stage(cfg, i.responses, o[0])
+
+
+def collect_paper_points(cfg, i, o):
+    from .pipeline import collect_paper_points as run
+
+    run(list(i.runs), o.csv, o.summary, alpha=float(cfg["screening"]["alpha"]))
+
+
+def render_paper_points(cfg, i, o):
+    from .report.parity import render_paper_points_page
+    from .specimen.puncture import SWITCHES
+
+    switches = {k: v for k, v in cfg.get("puncture", {}).items() if k in SWITCHES}
+    render_paper_points_page(i.csv, i.summary, o[0], switches=switches)
+
+
+def paper_replay_audit(cfg, i, o):
+    from .report.replay import replay_paper
+
+    with output_policy("replay-paper"):
+        replay_paper(Path(o.audit).parent)
+
+
+def render_report(cfg, i, o):
+    from .report.calibration import render_calibration_report
+
+    render_calibration_report(cfg, dict(i.items()), o[0])
+
+
+#: the rules whose entry point is the function of their name (workflow/scripts/step.py);
+#: names, not the functions, so that tracing one rule does not reach the others
+STEPS = ("screening_design", "collect_responses", "analyze_screening", "ascent_design",
+         "select_best_step", "bbd_design", "fit_bbd", "optimise", "verify_design", "verify_ttest",
+         "collect_paper_points", "render_paper_points", "paper_replay_audit", "render_report")

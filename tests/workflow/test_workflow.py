@@ -1,13 +1,12 @@
 """The quick configuration end to end through Snakemake, in a temporary directory.
 
-One module-scoped run (~2 min on 2 cores) backs every test: the report, the no-op second
-dry run, a forced rerun of the fit (only what follows it), and a factor-range edit (only
-the screening jobs whose parameters changed).
+One session-scoped run (tests/workflow/conftest.py, ~3-4 min on 2 cores; shared with
+test_rerun_triggers.py) backs every test: the report, the no-op second dry run, a forced
+rerun of the fit (only what follows it), and a factor-range edit (only the screening jobs
+whose parameters changed).
 """
 
 import json
-import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -15,39 +14,12 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from quickrun import job_counts, smk
 
 pytestmark = pytest.mark.workflow
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-
-
-def smk(workdir, *args, check=True):
-    done = subprocess.run(SNAKEMAKE + ["--configfile", "config/quick.yaml", "--cores", "2", *args],
-                          cwd=workdir, capture_output=True, text=True)
-    if check and done.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{done.stdout[-4000:]}\n{done.stderr[-4000:]}")
-    return done
-
-
-def copy_workflow(dest: Path) -> Path:
-    dest.mkdir(parents=True, exist_ok=True)
-    shutil.copy(REPO / "Snakefile", dest / "Snakefile")
-    shutil.copytree(REPO / "workflow", dest / "workflow")
-    shutil.copytree(REPO / "config", dest / "config")
-    return dest
-
-
-@pytest.fixture(scope="module")
-def finished(tmp_path_factory):
-    work = copy_workflow(tmp_path_factory.mktemp("wf"))
-    smk(work, "--workflow-profile", "workflow/profiles/default")
-    return work
-
-
-def job_counts(dry_run_stdout: str) -> dict[str, int]:
-    table = dry_run_stdout.split("Job stats:")[1].split("total")[0]
-    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, flags=re.M)}
 
 
 def test_lint_is_clean():

@@ -11,6 +11,8 @@ from plugcal import pipeline
 from plugcal.config import check_workflow_config
 from plugcal.dem import settings as dem_settings
 from plugcal.errors import PlugcalError
+from plugcal.paper_data import TABLE1_FILE, default_paper_dir
+from plugcal.workflow_code import rule_code
 
 
 def _startup_check():
@@ -56,6 +58,27 @@ KERNEL_SOURCES = [
 ]
 # the screening design depends on the config alone: each DEM job gets its row as params
 SCREENING = pipeline.screening_table(config)
+# the paper's transcribed tables, where the code reads them (plugcal.paper_data)
+PAPER_FILES = sorted(str(p) for p in default_paper_dir().iterdir() if p.suffix in (".csv", ".yaml"))
+# Table 1 and the block model's counts: read by every DEM job (specimen.block at import,
+# dem.material_config), so a declared input of each
+TABLE1 = str(default_paper_dir() / TABLE1_FILE)
+
+
+def code_of(rule):
+    """The plugcal code a statistics or report rule runs (its entry point
+    plugcal.workflow_step.<rule>, traced by plugcal.workflow_code), one hash per module.
+
+    A params value, not input files: Snakemake compares params by content, so only an edit
+    of the code the rule reaches reruns it (not a touch, a checkout or a branch switch that
+    leaves the text as it was, and restoring the text restores the value); the value names
+    the module that changed (`snakemake -n --list-changes params`); and a function's own
+    code counts, not its whole module, so an edit to pipeline.fit_bbd_stage reruns fit_bbd
+    and not the screening analysis. The DEM jobs keep KERNEL_SOURCES as inputs: the code
+    they reach is the engine, the specimen and the base modules (errors, io, paper_data;
+    tests/workflow/test_rerun_triggers.py), so an edit to the statistics or the report
+    never reruns one."""
+    return rule_code("plugcal.workflow_step:step", f"plugcal.workflow_step:{rule}")
 
 
 wildcard_constraints:

@@ -10,6 +10,7 @@ rule compile_kernels:
     # warm the numba cache once, so parallel DEM jobs never write it concurrently
     input:
         KERNEL_SOURCES,
+        TABLE1,
     output:
         f"results/.kernels/{KERNEL_HASH}.ok",
     log:
@@ -25,6 +26,7 @@ rule compile_kernels:
 rule generate_block:
     input:
         kernels=rules.compile_kernels.output,
+        paper=TABLE1,
     output:
         block="results/blocks/seed{seed}.npz",
         stats="results/blocks/seed{seed}.json",
@@ -53,6 +55,7 @@ rule dem_puncture:
         block=block_of,
         kernels=rules.compile_kernels.output,
         sources=KERNEL_SOURCES,
+        paper=TABLE1,
     output:
         directory("results/{stage}/runs/{run}"),
     log:
@@ -87,7 +90,7 @@ rule collect_responses:
     log:
         "logs/collect_responses/{stage}.log",
     params:
-        step="collect_responses",
+        code=code_of("collect_responses"),
     message:
         "Stage {wildcards.stage}: collect the responses"
     conda:

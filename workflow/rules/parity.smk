@@ -11,13 +11,14 @@ localrules:
 rule collect_paper_points:
     input:
         runs=expand("results/paper_points/runs/{run}", run=runs_of("paper_points")),
+        paper=PAPER_FILES,
     output:
         csv="results/paper_points/paper_points.csv",
         summary="results/paper_points/paper_points.json",
     log:
         "logs/collect_paper_points.log",
     params:
-        step="collect_paper_points",
+        code=code_of("collect_paper_points"),
         cfg=cfg_slice("screening"),
     message:
         "Paper points: our DEM beside the paper's 39 EDEM runs"
@@ -31,12 +32,13 @@ rule render_paper_points:
     input:
         csv="results/paper_points/paper_points.csv",
         summary="results/paper_points/paper_points.json",
+        paper=PAPER_FILES,
     output:
         "reports/paper_points.html",
     log:
         "logs/render_paper_points.log",
     params:
-        step="render_paper_points",
+        code=code_of("render_paper_points"),
         cfg=cfg_slice("puncture"),
     message:
         "Report: reports/paper_points.html"

@@ -7,6 +7,8 @@ localrules:
 
 
 rule paper_replay_audit:
+    input:
+        paper=PAPER_FILES,
     output:
         audit="results/paper_replay/audit.csv",
         replay="results/paper_replay/replay.json",
@@ -14,7 +16,7 @@ rule paper_replay_audit:
     log:
         "logs/paper_replay.log",
     params:
-        step="paper_replay",
+        code=code_of("paper_replay_audit"),
     message:
         "Paper replay: recompute the published tables"
     conda:
@@ -47,12 +49,17 @@ rule render_report:
             f"results/{stage}/runs/{run}" for stage in STAGES for run in runs_of(stage)
         ],
         paper_optimum=f"results/{pipeline.PAPER_OPTIMUM_STAGE}/runs/001",
+        # the provenance table reads each DEM job's benchmark beside its run
+        benchmarks=lambda wildcards: [
+            f"results/benchmarks/dem_puncture/{stage}/{run}.tsv" for stage in STAGES for run in runs_of(stage)
+        ],
+        paper=PAPER_FILES,
     output:
         report("reports/calibration_report.html", caption="../report/workflow.rst", category="Report"),
     log:
         "logs/render_report.log",
     params:
-        step="render_report",
+        code=code_of("render_report"),
         cfg=lambda wildcards: canonical(dict(config)),
     message:
         "Report: reports/calibration_report.html"

@@ -1,5 +1,6 @@
 # The statistical stages: designs, analyses, steepest ascent, Box-Behnken, optimum,
-# verification. Each rule calls one function of plugcal.pipeline (scripts/step.py).
+# verification. Each rule's entry point is plugcal.workflow_step.<rule> (scripts/step.py),
+# which calls one function of plugcal.pipeline; params.code: the code it runs (common.smk).
 # They take seconds, so on a cluster they run on the submitting node (no sbatch polling).
 
 
@@ -16,12 +17,15 @@ localrules:
 
 
 rule screening_design:
+    input:
+        # the paper's run order is read from its Table 3
+        paper=PAPER_FILES if config["screening"]["run_order"] == "paper" else [],
     output:
         design="results/screening/design.csv",
     log:
         "logs/screening_design.log",
     params:
-        step="screening_design",
+        code=code_of("screening_design"),
         cfg=cfg_slice("factors", "screening", "seed"),
     message:
         "Stage screening: 2^(6-2) design (Table 3)"
@@ -42,7 +46,7 @@ rule analyze_screening:
     log:
         "logs/analyze_screening.log",
     params:
-        step="analyze_screening",
+        code=code_of("analyze_screening"),
         cfg=cfg_slice("factors", "screening"),
     message:
         "Stage screening: main-effects ANOVA (Table 4)"
@@ -62,7 +66,7 @@ rule ascent_design:
     log:
         "logs/ascent_design.log",
     params:
-        step="ascent_design",
+        code=code_of("ascent_design"),
         cfg=cfg_slice("factors", "ascent", "target_force"),
     message:
         "Stage ascent: steepest-ascent path (Table 5)"
@@ -81,7 +85,7 @@ rule select_best_step:
     log:
         "logs/select_best_step.log",
     params:
-        step="select_best_step",
+        code=code_of("select_best_step"),
         cfg=cfg_slice("ascent", "target_force"),
     message:
         "Stage ascent: best step and Box-Behnken levels (Table 6)"
@@ -100,7 +104,7 @@ rule bbd_design:
     log:
         "logs/bbd_design.log",
     params:
-        step="bbd_design",
+        code=code_of("bbd_design"),
         cfg=cfg_slice("factors", "bbd", "ascent", "seed"),
     message:
         "Stage bbd: Box-Behnken design (Table 7)"
@@ -119,7 +123,7 @@ rule fit_bbd:
     log:
         "logs/fit_bbd.log",
     params:
-        step="fit_bbd",
+        code=code_of("fit_bbd"),
         cfg=cfg_slice("screening"),
     message:
         "Stage bbd: quadratic fit and ANOVA (Table 8, Eq. 2)"
@@ -138,7 +142,7 @@ rule optimise:
     log:
         "logs/optimise.log",
     params:
-        step="optimise",
+        code=code_of("optimise"),
         cfg=cfg_slice("optimise", "target_force", "seed"),
     message:
         "Stage optimum: desirability optimisation to the target force"
@@ -157,7 +161,7 @@ rule verify_design:
     log:
         "logs/verify_design.log",
     params:
-        step="verify_design",
+        code=code_of("verify_design"),
         cfg=cfg_slice("factors", "verify", "seed"),
     message:
         "Stage verify: triplicate at the optimum, new specimens"
@@ -175,7 +179,7 @@ rule verify_ttest:
     log:
         "logs/verify_ttest.log",
     params:
-        step="verify_ttest",
+        code=code_of("verify_ttest"),
         cfg=cfg_slice("target_force", "verify", "screening"),
     message:
         "Stage verify: one-sample t-test"
