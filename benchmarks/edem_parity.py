@@ -204,8 +204,8 @@ def study_table(tables="35") -> str:
     def fmt(v, spec=".2f"):
         return "" if v is None else format(v, spec)
 
-    head = ("| setting | switches | r (log) fit set | median ratio T3 | median ratio T5 "
-            "| median ratio fit set | significant (T3 ANOVA) | bonds/particle | lost, max | "
+    head = ("| setting | switches | r (log) | median ratio T3 | median ratio T5 "
+            "| median ratio | significant (T3 ANOVA) | bonds/particle | lost, max | "
             "s/point |\n|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     for path in sorted(OUT.glob(f"*_t{tables}.json")):
