@@ -420,21 +420,35 @@ def fit_bbd_stage(cfg, best_json, responses_csv, out_json):
     return res
 
 
-def optimise_stage(cfg, model_json, out_json, contour_png):
+def optimise_stage(cfg, model_json, out_json, contour_png, uncertainty_json=None):
     """Desirability optimisation of the fitted surface (``model.json`` of :func:`fit_bbd_stage`,
-    loaded, not fitted again) to the target force."""
+    loaded, not fitted again) to the target force; with ``uncertainty_json`` also how well
+    the data determine each calibrated factor (:func:`plugcal.stats.uncertainty.parameter_uncertainty`:
+    the prediction band and a parametric bootstrap of ``optimise.bootstrap_draws`` refits,
+    seeded by ``seed``), and the band drawn on the level set."""
     from .report.figures import level_set_contours
     from .stats.optimize import optimize_to_target
     from .stats.quadratic import QuadraticResult
 
     model = QuadraticResult.from_dict(read_json(model_json))
     opt = cfg["optimise"]
-    res = optimize_to_target(model, float(cfg["target_force"]), n_starts=int(opt["starts"]),
+    target = float(cfg["target_force"])
+    res = optimize_to_target(model, target, n_starts=int(opt["starts"]),
                              seed=int(cfg["seed"]), rule=opt["rule"])
     atomic_write_json(out_json, res.to_dict())
-    atomic_write_bytes(contour_png, level_set_contours(model, float(cfg["target_force"]),
-                                                       chosen_coded=[res.chosen["coded"][f] for f in model.factors],
-                                                       response_label="max puncture force [N]"))
+    chosen = [res.chosen["coded"][f] for f in model.factors]
+    band = None
+    if uncertainty_json is not None:
+        from .stats.uncertainty import parameter_uncertainty
+
+        ref = res.chosen.get("reference_coded")
+        unc = parameter_uncertainty(model, target, chosen, rule=opt["rule"],
+                                    reference_coded=None if ref is None else [ref[f] for f in model.factors],
+                                    n_draws=int(opt.get("bootstrap_draws", 500)), seed=int(cfg["seed"]))
+        atomic_write_json(uncertainty_json, unc)
+        band = (unc["band"]["low"], unc["band"]["high"])
+    atomic_write_bytes(contour_png, level_set_contours(model, target, chosen_coded=chosen,
+                                                       response_label="max puncture force [N]", band=band))
 
 
 # ---------------------------------------------------------------- verification

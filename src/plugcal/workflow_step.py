@@ -155,7 +155,7 @@ def fit_bbd(cfg, i, o):
 def optimise(cfg, i, o):
     from .pipeline import optimise_stage
 
-    optimise_stage(cfg, i.model, o.optimum, o.contour)
+    optimise_stage(cfg, i.model, o.optimum, o.contour, o.uncertainty)
 
 
 def verify_design(cfg, i, o):

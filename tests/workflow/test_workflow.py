@@ -36,6 +36,12 @@ def test_report_has_every_section(finished):
                     "Our DEM at the paper&#39;s optimum", "Paper replay audit",
                     "Provenance"):
         assert heading in html, heading
+    # issue 22: the differences first, the parameter uncertainty under the optimisation
+    assert html.index("Differences from the paper, and why") < html.index("Calibrated parameters")
+    assert "Parameter uncertainty: what the data determine" in html and "docs/edem-parity.md" in html
+    unc = json.loads((finished / "results/optimum/uncertainty.json").read_text())
+    assert set(unc["verdicts"].values()) <= {"determined", "determined given the others", "not determined"}
+    assert unc["bootstrap"]["n_draws"] == 500 and f"{unc['band']['low']:.3f}–{unc['band']['high']:.3f} N" in html
     assert html.count("data:image/png;base64,") >= 8      # figures are inlined
     assert "http://" not in html and "https://" not in html  # self-contained
 

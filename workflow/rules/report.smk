@@ -38,6 +38,7 @@ rule render_report:
         model="results/bbd/model.json",
         optimum="results/optimum/optimum.json",
         level_set="results/optimum/level_set.png",
+        uncertainty="results/optimum/uncertainty.json",
         verify="results/verify/responses.csv",
         ttest="results/verify/ttest.json",
         replay="results/paper_replay/replay.json",

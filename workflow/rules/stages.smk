@@ -139,6 +139,7 @@ rule optimise:
     output:
         optimum=report("results/optimum/optimum.json", caption="../report/optimum.rst", category="Optimum"),
         contour=report("results/optimum/level_set.png", caption="../report/optimum.rst", category="Optimum"),
+        uncertainty="results/optimum/uncertainty.json",
     log:
         "logs/optimise.log",
     params:

@@ -140,6 +140,7 @@ properties:
     properties:
       starts: {type: integer, minimum: 1, default: 60}
       rule: {enum: [center, nearest_to], default: center}
+      bootstrap_draws: {type: integer, minimum: 20, default: 500}
   verify:
     type: object
     additionalProperties: false

@@ -407,6 +407,191 @@ def screening_diagnostics(sec, cfg: dict, scr: pd.DataFrame, an: dict, path: dic
         _table(sec, pd.DataFrame(why), caption="The factors of the steepest-ascent path and why each goes forward.")
 
 
+def table3_beside_paper(scr: pd.DataFrame, paper, names) -> pd.DataFrame:
+    """Our screening responses (``screening/responses.csv``) with the paper's Table 3 force at
+    the same design point (``paper_max_force_n``, matched by value to 6 significant digits)
+    and ``ratio_ours_to_paper``."""
+    t3 = paper.table3.rename(columns={v: k for k, v in COLUMNS.items()})
+    key = [f"_{n}" for n in names]
+    left = scr.assign(**{f"_{n}": scr[n].map(lambda v: float(f"{v:.6g}")) for n in names})
+    right = t3.assign(**{f"_{n}": t3[n].map(lambda v: float(f"{v:.6g}")) for n in names})
+    merged = left.merge(right[key + ["max_force_n"]].rename(columns={"max_force_n": "paper_max_force_n"}),
+                        on=key, how="left").drop(columns=key)
+    merged["ratio_ours_to_paper"] = merged["max_force_n"] / merged["paper_max_force_n"]
+    return merged
+
+
+def _p(v) -> str:
+    return f"{float(v):.2g}" if float(v) >= 0.001 else f"{float(v):.1e}"
+
+
+def _printed_decimals(v: float) -> int:
+    s = repr(float(v))
+    return len(s.split(".")[1]) if "." in s and "e" not in s else 0
+
+
+def differences_from_paper(cfg: dict, paper, counts: dict, anova: dict, screening: pd.DataFrame,
+                           ascent: pd.DataFrame, optimum: dict, block_stats: dict, replay: dict,
+                           ttest: dict | None = None) -> list[str]:
+    """The section "Differences from the paper, and why": one plain sentence (or two) per
+    difference, every number read from the run's outputs (``anova.json``, the screening and
+    ascent responses, ``optimum.json``, the base specimen's ``seed<S>.json``, the paper
+    replay's ``replay.json``) or from ``config/paper`` (``paper``, ``counts``)."""
+    names = [f["name"] for f in cfg["factors"]]
+    key_of = {f["name"]: f["key"].replace("_", " ") for f in cfg["factors"]}
+    alpha = float(anova.get("alpha", cfg["screening"]["alpha"]))
+    target = float(cfg["target_force"])
+    out = []
+
+    # significant factors
+    coefs = pd.DataFrame(anova["coefficients"]).set_index("Term")
+    ours = [f"{t} ({key_of.get(t, t)}, p = {_p(coefs.loc[t, 'P-Value'])})" for t in anova["significant"]]
+    t4 = paper.table4.set_index("source")
+    theirs = [f"{t} ({key_of.get(t, t)}, p {'< ' if str(t4.loc[t, 'p_qualifier']) == '<' else '= '}"
+              f"{t4.loc[t, 'p_value']:g})" for t in paper.published["screening"]["significant"]]
+    bonds = {float(k): int(v) for k, v in block_stats["bonds_by_contact_radius_mm"].items()}
+    rc = sorted(bonds)
+    out.append(
+        f"Screening: at α = {alpha:g} our DEM finds {', '.join(ours) or 'no factor'} significant; the paper's Table 4 "
+        f"finds {', '.join(theirs)}. In our model the contact radius X1 decides which particle pairs are bonded: "
+        f"on the base specimen {bonds[rc[0]]} bonds form at {rc[0]:g} mm and {bonds[rc[-1]]} at {rc[-1]:g} mm "
+        f"({bonds[rc[-1]] / bonds[rc[0]]:.1f} times as many), so X1 changes the stiffness of the whole network, "
+        "where the paper's stiffnesses X2 and X3 dominate.")
+
+    # force scale at Table 3's points
+    merged = table3_beside_paper(screening, paper, names)
+    ok = merged["paper_max_force_n"].notna()
+    if ok.any():
+        r = merged.loc[ok, "ratio_ours_to_paper"]
+        out.append(
+            f"Force scale: at the {int(ok.sum())} design points of the paper's Table 3 our maximum force is "
+            f"{r.median():.2f} times the paper's EDEM force (median of ours/paper; {r.min():.2f}–{r.max():.2f}), "
+            "so the same parameter values do not give the same force, and the calibrated values cannot be the same.")
+
+    # bonds per particle
+    n_ours = int(block_stats["particles"])
+    per = {k: bonds[k] / n_ours for k in rc}
+    paper_per = counts["bonds"] / counts["particles"]
+    out.append(
+        f"Bonds: the paper's block has {counts['particles']} particles and {counts['bonds']} bonds, "
+        f"{paper_per:.2f} bonds per particle; our base specimen has {n_ours} particles and "
+        f"{per[rc[0]]:.2f}–{per[rc[-1]]:.2f} bonds per particle over contact radii {rc[0]:g}–{rc[-1]:g} mm "
+        f"({per[rc[0]] / paper_per:.1f}–{per[rc[-1]] / paper_per:.1f} times the paper's). More bonds per particle "
+        "make a stiffer, stronger block at the same bond parameters, which is part of the force scale above.")
+
+    # ascent direction
+    f_ours = ascent.sort_values("run")["max_force_n"].to_numpy(float)
+    f_paper = paper.table5.sort_values("step")["max_force_n"].to_numpy(float)
+    b0_ours = float(screening["max_force_n"].mean())
+    b0_paper = float(paper.table3["max_force_n"].mean())
+
+    def way(f):
+        return "rises" if f[-1] > f[0] else "falls"
+
+    out.append(
+        f"Ascent direction: our path {way(f_ours)} from {f_ours[0]:.2f} to {f_ours[-1]:.2f} N, the paper's "
+        f"{way(f_paper)} from {f_paper[0]:.2f} to {f_paper[-1]:.2f} N. The path moves toward the target "
+        f"{target:g} N from the screening's mean force: {b0_ours:.2f} N here (above the target, so the factors step "
+        f"down), {b0_paper:.2f} N in the paper's Table 3 (below it, so they step up).")
+
+    # calibrated values
+    nat = optimum["chosen"]["natural"]
+    po = paper.published["optimum"]
+
+    def shown(k, v):
+        s, u = display_unit(k)
+        return f"{k} = {v * s:.4g} {u}"
+
+    pshown = ", ".join(shown(k, float(v)) for k, v in po.items() if k in names)
+    common = [k for k in nat if k in po]
+    text = (f"Calibrated values: ours are {', '.join(shown(k, v) for k, v in nat.items())} (the factors of our ascent), "
+            f"the paper's {pshown}.")
+    if common:
+        text += (" The factor both calibrate, " + ", ".join(common) + ", differs: "
+                 + "; ".join(f"{shown(k, nat[k])} against {shown(k, float(po[k]))}" for k in common)
+                 + ", because the two models differ in force scale and bond count.")
+    out.append(text)
+
+    # Eq. 2 and P = 0.799, from the replay
+    eq2 = replay.get("eq2") or {}
+    if eq2.get("published") and eq2.get("ours_if_ranges_steps_4_5_display_units"):
+        pub, alt = eq2["published"], eq2["ours_if_ranges_steps_4_5_display_units"]
+        agree = sum(abs(alt[t] - v) <= 0.5 * 10 ** -_printed_decimals(v) + 1e-12 for t, v in pub.items())
+        out.append(
+            f"Eq. 2: the paper's equation does not describe its own Table 7 in the units of its Table 6 (RMS error "
+            f"{eq2['rms_published_vs_table7_n']:.2f} N at the design points); the coded fit of Table 7 expanded with the "
+            f"levels of steps 4 and 5 of Table 5 instead of 4 and 6 reproduces {agree} of its {len(pub)} coefficients to "
+            "the printed precision: the factor ranges appear to have been entered wrongly, and the published optimum "
+            "comes from that equation. Our equation is expanded from our own levels.")
+    ver = replay.get("verification") or {}
+    pv = paper.published["verification"]
+    if ver.get("sd_required") is not None:
+        text = (f"P = {pv['p_value']:g}: the paper's one-sample t-test of {pv['n_replicates']} runs with mean "
+                f"{pv['mean_n']:g} N needs a replicate SD of {ver['sd_required']:.3f} N, "
+                f"{ver['sd_required'] / ver['sd_pure_error']:.1f} times the SD of its own centre points "
+                f"({ver['sd_pure_error']:.3f} N), which would give P = {ver['p_with_pure_error_sd']:.2f}")
+        if ttest:
+            text += (f"; our {ttest['one_sample']['n']} runs give P = {ttest['one_sample']['sig_two_tailed']:.3g} at a "
+                     f"mean of {ttest['mean_n']:.3f} N, and either P above α only fails to reject")
+        out.append(text + ".")
+    out.append("What closes the force-scale gap: the model switches that follow EDEM's documented semantics (bonds "
+               "that live with their contact, one bond network shared by both particles) and their study at the "
+               "paper's own points are described in docs/edem-parity.md in the repository.")
+    return out
+
+
+def uncertainty_tables(unc: dict) -> tuple[list[str], list[tuple[pd.DataFrame, str]]]:
+    """Sentences and ``(frame, caption)`` tables of ``results/optimum/uncertainty.json``
+    (:func:`plugcal.stats.uncertainty.parameter_uncertainty`), factors in display units."""
+    band, boot = unc["band"], unc["bootstrap"]
+    rows = []
+    for b, r in zip(band["factors"], boot["factors"]):
+        f = b["factor"]
+        s, u = display_unit(f)
+        row = {"factor": f, "unit": u, "calibrated": r.get("chosen_natural", np.nan) * s}
+        if "joint_min_natural" in b:
+            row.update({"band, jointly: min": b["joint_min_natural"] * s, "band, jointly: max": b["joint_max_natural"] * s,
+                        "band, alone: min": b["alone_min_natural"] * s, "band, alone: max": b["alone_max_natural"] * s})
+        row.update({"jointly, share of the design range [%]": 100 * b["joint_share"],
+                    "alone, share of the design range [%]": 100 * b["alone_share"]})
+        if "low_natural" in r:
+            row.update({f"bootstrap {100 * boot['level']:.0f} %: low": r["low_natural"] * s,
+                        f"bootstrap {100 * boot['level']:.0f} %: high": r["high_natural"] * s})
+        row["bootstrap, share of the design range [%]"] = 100 * r["share"]
+        row["the data"] = unc["verdicts"][f]
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    caption = (f"How well the data determine each calibrated factor. Band: the points of the design box whose predicted "
+               f"force lies within {band['low']:.3f}–{band['high']:.3f} N, the target ± the half-width "
+               f"{band['half_width']:.3f} N of the {100 * (1 - band['alpha']):.0f} % prediction interval at the optimum "
+               f"({100 * band['share_of_box']:.0f} % of the box); 'jointly': the factor's range over that set, the others "
+               "free; 'alone': along the factor with the others at their calibrated values. Bootstrap: "
+               f"{boot['n_draws']} refits of the Box–Behnken on responses resampled from the fitted values with the "
+               f"model's {boot['sd_source'].replace('_', ' ')} SD {boot['sd']:.3f} N (seed {boot['seed']}), the rule "
+               f"'{boot['rule']}' re-run on each ({boot['n_failed']} reached no point on the target); the interval holds "
+               f"{100 * boot['level']:.0f} % of the re-chosen values.")
+    det = [f for f, v in unc["verdicts"].items() if v == "determined"]
+    joint = [f for f, v in unc["verdicts"].items() if v == "determined given the others"]
+    undet = [f for f, v in unc["verdicts"].items() if v == "not determined"]
+    pct = 100 * band["threshold"]
+    text = []
+    if det:
+        text.append(f"The data determine {', '.join(det)}: over every point consistent with the target it stays within "
+                    f"less than {pct:.0f} % of its design range.")
+    if joint:
+        text.append(f"{', '.join(joint)}: determined only given the others. Along each alone the band is narrow, but over "
+                    f"the whole set consistent with the target each covers {pct:.0f} % or more of its range: the target "
+                    "fixes a combination of them (the level set is a surface), not each value.")
+    if undet:
+        text.append(f"{', '.join(undet)}: not determined by the data; the force hardly depends on it within the design "
+                    "range (even alone it covers most of the range), and its calibrated value is set by the rule "
+                    f"'{boot['rule']}', not by the measurements.")
+    text.append("The bootstrap intervals measure how far the specimen-to-specimen scatter moves the rule's chosen "
+                "point; they are narrow because the rule always picks the point of the level set nearest the "
+                "reference, so they do not contradict the band.")
+    return text, [(frame, caption)]
+
+
 def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
     from ..stats.paper import load_paper_tables, paper_optimum_point
@@ -430,6 +615,16 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     one = tt["one_sample"]
     alpha = float(cfg["screening"]["alpha"])  # the workflow's one significance level
     page.note(verification_banner(tt, alpha), kind="ok" if tt.get("equivalence", {}).get("equivalent") else "warning")
+
+    # ---------------------------------------------------------------- differences (first)
+    sec = page.section("Differences from the paper, and why")
+    blocks_in = inputs["blocks"] if isinstance(inputs["blocks"], list) else [inputs["blocks"]]
+    base_stats = next((read_json(s) for s in blocks_in if Path(s).name == f"seed{int(cfg['seed'])}.json"),
+                      read_json(blocks_in[0]))
+    for sentence in differences_from_paper(cfg, paper, counts, read_json(inputs["anova"]),
+                                           pd.read_csv(inputs["screening"]), pd.read_csv(inputs["ascent"]), opt,
+                                           base_stats, read_json(inputs["replay"]), tt):
+        sec.text(sentence)
 
     # ---------------------------------------------------------------- summary
     sec = page.section("Calibrated parameters")
@@ -489,14 +684,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     # ---------------------------------------------------------------- Table 3
     sec = page.section("Table 3: two-level factorial design and responses")
     scr = pd.read_csv(inputs["screening"])
-    t3 = paper.table3.rename(columns={v: k for k, v in COLUMNS.items()})
     # match design points by value, rounded (floating-point SI values never compare exactly)
-    key = [f"_{n}" for n in names]
-    left = scr.assign(**{f"_{n}": scr[n].map(lambda v: float(f"{v:.6g}")) for n in names})
-    right = t3.assign(**{f"_{n}": t3[n].map(lambda v: float(f"{v:.6g}")) for n in names})
-    merged = left.merge(right[key + ["max_force_n"]].rename(columns={"max_force_n": "paper_max_force_n"}),
-                        on=key, how="left").drop(columns=key)
-    merged["ratio_ours_to_paper"] = merged["max_force_n"] / merged["paper_max_force_n"]
+    merged = table3_beside_paper(scr, paper, names)
     extra = [c for c in ("bonds_broken_at_max", "lost_particles_at_max", "dt_s") if c in merged]
     show = _display(merged[["run"] + names + ["max_force_n", "paper_max_force_n", "ratio_ours_to_paper",
                                               "bonds_formed", "bonds_broken"] + extra], names)
@@ -581,11 +770,23 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
               caption=f"Chosen by rule '{opt['chosen']['rule']}': predicted {opt['chosen']['predicted']:.4f} N, D = {opt['chosen']['desirability']:.3f}.")
     _table(sec, solutions_table(pd.DataFrame(opt["solutions"]).head(10), list(chosen)),
               caption="Ranked solutions (multi-start Nelder–Mead, deduplicated).")
-    sec.figure(Path(inputs["level_set"]).read_bytes(), caption="The level set ŷ = target in coded units: every point on it is a D = 1 solution.", width="70%")
+    unc = read_json(inputs["uncertainty"]) if inputs.get("uncertainty") and Path(inputs["uncertainty"]).is_file() else None
+    band_caption = (f"; hatched between dashed lines: the predicted force within {unc['band']['low']:.3f}–"
+                    f"{unc['band']['high']:.3f} N (the target ± the prediction-interval half-width at the optimum)"
+                    if unc else "")
+    sec.figure(Path(inputs["level_set"]).read_bytes(), caption="The level set ŷ = target in coded units: every point on it is a D = 1 solution"
+               + band_caption + ".", width="70%")
     if reversed_note:
         sec.note(reversed_note, kind="warning")
     if opt.get("notes"):
         sec.note(" ".join(opt["notes"]))
+    if unc:
+        sentences, tables = uncertainty_tables(unc)
+        sec = sec.section("Parameter uncertainty: what the data determine")
+        for frame, caption in tables:
+            _table(sec, frame, caption=caption)
+        for s in sentences:
+            sec.text(s)
 
     # ---------------------------------------------------------------- verification
     sec = page.section("Verification (Fig. 5e analogue)")

@@ -119,10 +119,12 @@ def response_surfaces(model, display_scale: Mapping[str, float] | None = None, u
 
 
 def level_set_contours(model, target: float, chosen_coded: Sequence[float] | None = None, reference_coded: Sequence[float] | None = None,
-                       n: int = 61, response_label: str | None = None) -> bytes:
+                       n: int = 61, response_label: str | None = None, band: tuple[float, float] | None = None) -> bytes:
     """The target level set y_hat = T in coded units: for 3 factors, slices of the first two
     factors at several values of the third; for 2 factors a single panel. ``response_label``
-    (e.g. ``"max puncture force [N]"``) labels the colour bar; default the response name."""
+    (e.g. ``"max puncture force [N]"``) labels the colour bar; default the response name.
+    ``band`` = (low, high) [response units], e.g. the target +- the prediction-interval
+    half-width: the points with low <= y_hat <= high are hatched, its edges dashed."""
     plt = _plt()
     k = len(model.factors)
     g = np.linspace(-1, 1, n)
@@ -148,6 +150,9 @@ def level_set_contours(model, target: float, chosen_coded: Sequence[float] | Non
             pts[:, 2] = s
         Z = model.predict(pts).reshape(n, n)
         cs = ax.contourf(A, B, Z, levels=12, cmap="viridis", alpha=0.8)
+        if band is not None:
+            ax.contourf(A, B, Z, levels=[band[0], band[1]], colors="none", hatches=["///"])
+            ax.contour(A, B, Z, levels=[band[0], band[1]], colors="w", linewidths=1.2, linestyles="--")
         ax.contour(A, B, Z, levels=[target], colors="r", linewidths=2)
         if chosen_coded is not None and (s is None or abs(chosen_coded[2] - s) < 1e-3):
             ax.plot(chosen_coded[0], chosen_coded[1], "w*", ms=12, mec="k")
@@ -159,6 +164,8 @@ def level_set_contours(model, target: float, chosen_coded: Sequence[float] | Non
         ax.set_title(f"{model.factors[2]} = {s:+.2f}" if s is not None else "", fontsize=9)
     fig.colorbar(cs, ax=axes[0].tolist(), label=response_label or model.response, shrink=0.8)
     marks = [m for m, p in (("* chosen", chosen_coded), ("x reference", reference_coded)) if p is not None]
+    if band is not None:
+        marks.append(f"hatched: {band[0]:.3g} to {band[1]:.3g} (prediction band)")
     fig.suptitle(f"Level set {model.response} = {target:g} (red)" + "".join(f"; {m}" for m in marks)
                  + ("; further factors at the centre" if others_at_centre else ""), fontsize=10)
     return _png(fig)
