@@ -45,7 +45,6 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from paper_block import design_point, puncture  # noqa: E402
 
 from plugcal.dem.bond import BOND_LOAD_ROWS, P_SIGC, P_TAUC, P_ZETA  # noqa: E402
-from plugcal.dem.engine import T_DAMP, T_MUR, T_MUS  # noqa: E402
 from plugcal.io import read_yaml  # noqa: E402
 
 
@@ -59,9 +58,9 @@ def _linear_copy(s):
     bonds; every array the pass writes is the copy's own."""
     c = copy.copy(s)
     c._mtab = s._mtab.copy()
-    c._mtab[..., T_DAMP] = 0.0
-    c._mtab[..., T_MUS] = 1e300
-    c._mtab[..., T_MUR] = 0.0
+    c._mtab["damp"] = 0.0          # the material-pair table's named columns
+    c._mtab["mu_s"] = 1e300
+    c._mtab["mu_r"] = 0.0
     c._bparams = s._bparams.copy()
     c._bparams[P_SIGC] = c._bparams[P_TAUC] = math.inf
     c._bparams[P_ZETA] = 0.0

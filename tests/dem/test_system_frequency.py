@@ -43,8 +43,6 @@ def test_pressed_pair_is_its_two_body_tangential_mode():
 def test_bond_network_alone_matches_the_engines_lanczos():
     """With the contacts' moduli set to zero only the bonds are left: the operator's
     highest frequency is the engine's own estimate for the bond network."""
-    from plugcal.dem.engine import T_ESTAR, T_GSTAR
-
     rng = np.random.default_rng(5)
     k = np.arange(27)
     x = np.column_stack([k % 3, k // 3 % 3, k // 9]) * 2.2e-3 + rng.uniform(-2e-4, 2e-4, (27, 3))
@@ -53,8 +51,8 @@ def test_bond_network_alone_matches_the_engines_lanczos():
     sim.form_bonds()
     assert sim._nb > 40
     sim._mtab = sim._mtab.copy()
-    sim._mtab[..., T_ESTAR] = 0.0
-    sim._mtab[..., T_GSTAR] = 0.0
+    sim._mtab["e_star"] = 0.0      # the material-pair table's named columns
+    sim._mtab["g_star"] = 0.0
     w_sys, _ = system_omega(sim)
     nb = sim._nb
     want = bond_network_frequency(sim._bi[:nb], sim._bj[:nb], sim._pos, sim._rad, sim._invm,

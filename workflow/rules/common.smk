@@ -42,7 +42,10 @@ KERNEL_SOURCES = [
     os.path.join(PACKAGE_DIR, f)
     for f in (
         "dem/bond.py",
-        "dem/contact.py",
+        "dem/contact/__init__.py",
+        "dem/contact/normal_hertz.py",
+        "dem/contact/rolling_cdt.py",
+        "dem/contact/tangential_history.py",
         "dem/engine.py",
         "dem/model.py",
         "dem/neighbours.py",

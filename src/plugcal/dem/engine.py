@@ -7,8 +7,10 @@ only at an output interval (or on a failure). One step is
 2. walls move by their current velocity;
 3. rebuild the neighbour and wall-candidate lists if anything moved more than the skin
    allows (history carried over);
-4. forces: gravity, Hertz–Mindlin for every overlapping pair (bonded or not: EDEM adds the
-   base model to the bond), the bonds, the walls;
+4. forces (:func:`compute_forces`): gravity, the contact model (:mod:`plugcal.dem.contact`:
+   Hertz–Mindlin, the normal, tangential and rolling laws composed by one helper that the
+   pair and the wall loops share) for every overlapping pair (bonded or not: EDEM adds
+   the base model to the bond), the bonds, the walls;
 5. second half kick (done in the next step's sweep over the particles, together with
    its first half kick; after the last step of a call, on its own).
 
@@ -45,16 +47,12 @@ import numpy as np
 from numba import njit
 
 from .bond import bond_forces, compact_bonds
-from .contact import hertz_mindlin
+from .contact import contact_force
 from .neighbours import half_pairs, merge_history, wall_candidates
 from .settings import CACHE, JIT
 from .walls import wall_contact_of
 
 OK, NAN, LEFT_DOMAIN, PAIR_OVERLAP, WALL_OVERLAP, PAIR_UNSTABLE, WALL_UNSTABLE = range(7)
-
-# columns of the material-pair table
-T_ESTAR, T_GSTAR, T_DAMP, T_MUS, T_MUR = range(5)
-
 
 @njit(cache=CACHE, **JIT)
 def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab,
@@ -64,6 +62,12 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
                    info):
     """Evaluate all forces and torques at the current state.
 
+    Gravity, then the contact model (:func:`plugcal.dem.contact.contact_force`) for every
+    touching pair (:func:`pair_forces`: bonded or not, EDEM adds the base model to the
+    bond), the bonds (:func:`plugcal.dem.bond.bond_forces`) and the walls
+    (:func:`wall_forces`), in this order (the order of the sums is part of the results).
+    ``mtab`` is the material-pair table (:func:`plugcal.dem.contact.pair_table`).
+
     Returns
     -------
     tuple
@@ -72,7 +76,6 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         [rad²/s²] (see the module notes; a contact above ``max_stability``/dt sets
         ``info``; ``max_stability`` ≤ 0 switches the check off).
     """
-    w2max = 0.0
     lim2 = (max_stability / dt) ** 2 if max_stability > 0.0 else math.inf
     n = pos.shape[0]
     for i in range(n):
@@ -89,8 +92,35 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
             frc[i, 0] = 0.0
             frc[i, 1] = 0.0
             frc[i, 2] = 0.0
+    contacts, w2max = pair_forces(pos, vel, omg, frc, trq, rollm, rad, invm, invI, mat, mtab,
+                                  pi, pj, psh, dt, clamp_normal, max_overlap, lim2, info)
+    broken = 0
+    if nbonds > 0:
+        broken = bond_forces(nbonds, bi, bj, bstate, bintact, bparams, pos, vel, omg, rad,
+                             invm, invI, frc, trq, dt, bwork)
+    # the pairs' largest ω² goes on into the walls' running maximum, as in one sweep
+    w2max = wall_forces(pos, vel, omg, frc, trq, rollm, rad, invm, invI, mat, mtab, wkind,
+                        wgeom, wmat, wvel, wdisp, wactive, wowner, wref, cp, ck, csh, wforce,
+                        wtorque, dt, clamp_normal, max_overlap, lim2, w2max, info)
+    return contacts, broken, w2max
+
+
+@njit(cache=CACHE, **JIT)
+def pair_forces(pos, vel, omg, frc, trq, rollm, rad, invm, invI, mat, mtab, pi, pj, psh, dt,
+                clamp_normal, max_overlap, lim2, info):
+    """Add the contact forces of the particle pairs of the half list ``pi``, ``pj``.
+
+    ``psh`` holds each pair's tangential spring [m] (zeroed for a pair apart). ``lim2``
+    is the stability monitor's limit on ω² [rad²/s²] (``inf``: off). Rows of ``frc``
+    [N], ``trq`` [N m] and ``rollm`` (rolling-torque magnitude [N m]) are added to.
+
+    Returns
+    -------
+    tuple
+        ``(contacts, w2max)``: overlapping pairs and their largest ω² [rad²/s²].
+    """
+    w2max = 0.0
     contacts = 0
-    # --- particle-particle Hertz-Mindlin over the half list
     for p in range(pi.shape[0]):
         i = pi[p]
         j = pj[p]
@@ -126,12 +156,9 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         vrx = vel[i, 0] - vel[j, 0] + sy * nz - sz * ny
         vry = vel[i, 1] - vel[j, 1] + sz * nx - sx * nz
         vrz = vel[i, 2] - vel[j, 2] + sx * ny - sy * nx
-        mi = mat[i]
-        mj = mat[j]
-        fn, fe, ftx, fty, ftz, shx, shy, shz, kn, kt = hertz_mindlin(
-            delta, nx, ny, nz, vrx, vry, vrz, psh[p, 0], psh[p, 1], psh[p, 2],
-            mtab[mi, mj, T_ESTAR], mtab[mi, mj, T_GSTAR], mtab[mi, mj, T_DAMP],
-            ri * rj / rsum, 1.0 / inv_sum, mtab[mi, mj, T_MUS], dt, clamp_normal)
+        fx, fy, fz, tx, ty, tz, roll, shx, shy, shz, kn, kt = contact_force(
+            mtab[mat[i], mat[j]], delta, nx, ny, nz, vrx, vry, vrz, psh[p, 0], psh[p, 1],
+            psh[p, 2], ri * rj / rsum, 1.0 / inv_sum, dt, clamp_normal)
         w2 = max(kn * inv_sum, kt * (inv_sum + ri * ri * invI[i] + rj * rj * invI[j]))
         w2max = max(w2max, w2)
         if w2 > lim2 and info[0] == OK:
@@ -141,35 +168,41 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         psh[p, 0] = shx
         psh[p, 1] = shy
         psh[p, 2] = shz
-        fx = -fn * nx + ftx
-        fy = -fn * ny + fty
-        fz = -fn * nz + ftz
         frc[i, 0] += fx
         frc[i, 1] += fy
         frc[i, 2] += fz
         frc[j, 0] -= fx
         frc[j, 1] -= fy
         frc[j, 2] -= fz
-        # torque of the tangential force: contact point at +ri n from i, -rj n from j
-        tx = ny * ftz - nz * fty
-        ty = nz * ftx - nx * ftz
-        tz = nx * fty - ny * ftx
+        # contact point at +ri n from i, -rj n from j: the same sense of n x F_t for both
         trq[i, 0] += ri * tx
         trq[i, 1] += ri * ty
         trq[i, 2] += ri * tz
         trq[j, 0] += rj * tx
         trq[j, 1] += rj * ty
         trq[j, 2] += rj * tz
-        mur = mtab[mi, mj, T_MUR]
-        if mur > 0.0:
-            rollm[i] += mur * fe * ri
-            rollm[j] += mur * fe * rj
-    # --- bonds
-    broken = 0
-    if nbonds > 0:
-        broken = bond_forces(nbonds, bi, bj, bstate, bintact, bparams, pos, vel, omg, rad,
-                             invm, invI, frc, trq, dt, bwork)
-    # --- walls
+        if roll != 0.0:
+            rollm[i] += roll * ri
+            rollm[j] += roll * rj
+    return contacts, w2max
+
+
+@njit(cache=CACHE, **JIT)
+def wall_forces(pos, vel, omg, frc, trq, rollm, rad, invm, invI, mat, mtab, wkind, wgeom, wmat,
+                wvel, wdisp, wactive, wowner, wref, cp, ck, csh, wforce, wtorque, dt,
+                clamp_normal, max_overlap, lim2, w2max, info):
+    """Add the contact forces of the particle–wall candidates ``cp``, ``ck``.
+
+    A wall is rigid and infinitely heavy: R* = R_i, m* = m_i. ``csh`` holds each
+    candidate's tangential spring [m]. ``wforce`` [N] and ``wtorque`` [N m] (about each
+    wall's reference point) are set to the particles' reaction on each wall; the rest as
+    :func:`pair_forces`; ``w2max`` is the running maximum of ω² so far [rad²/s²].
+
+    Returns
+    -------
+    float
+        ``w2max`` raised to the largest ω² of the wall contacts [rad²/s²].
+    """
     for w in range(wforce.shape[0]):
         for a in range(3):
             wforce[w, a] = 0.0
@@ -199,12 +232,9 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         vrx = vel[i, 0] - wvel[k, 0] + ri * (omg[i, 1] * nz - omg[i, 2] * ny)
         vry = vel[i, 1] - wvel[k, 1] + ri * (omg[i, 2] * nx - omg[i, 0] * nz)
         vrz = vel[i, 2] - wvel[k, 2] + ri * (omg[i, 0] * ny - omg[i, 1] * nx)
-        mi = mat[i]
-        mw = wmat[k]
-        fn, fe, ftx, fty, ftz, shx, shy, shz, kn, kt = hertz_mindlin(
-            delta, nx, ny, nz, vrx, vry, vrz, csh[c, 0], csh[c, 1], csh[c, 2],
-            mtab[mi, mw, T_ESTAR], mtab[mi, mw, T_GSTAR], mtab[mi, mw, T_DAMP],
-            ri, 1.0 / invm[i], mtab[mi, mw, T_MUS], dt, clamp_normal)
+        fx, fy, fz, tx, ty, tz, roll, shx, shy, shz, kn, kt = contact_force(
+            mtab[mat[i], wmat[k]], delta, nx, ny, nz, vrx, vry, vrz, csh[c, 0], csh[c, 1],
+            csh[c, 2], ri, 1.0 / invm[i], dt, clamp_normal)
         w2 = max(kn * invm[i], kt * (invm[i] + ri * ri * invI[i]))
         w2max = max(w2max, w2)
         if w2 > lim2 and info[0] == OK:
@@ -214,18 +244,14 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         csh[c, 0] = shx
         csh[c, 1] = shy
         csh[c, 2] = shz
-        fx = -fn * nx + ftx
-        fy = -fn * ny + fty
-        fz = -fn * nz + ftz
         frc[i, 0] += fx
         frc[i, 1] += fy
         frc[i, 2] += fz
-        trq[i, 0] += ri * (ny * ftz - nz * fty)
-        trq[i, 1] += ri * (nz * ftx - nx * ftz)
-        trq[i, 2] += ri * (nx * fty - ny * ftx)
-        mur = mtab[mi, mw, T_MUR]
-        if mur > 0.0:
-            rollm[i] += mur * fe * ri
+        trq[i, 0] += ri * tx
+        trq[i, 1] += ri * ty
+        trq[i, 2] += ri * tz
+        if roll != 0.0:
+            rollm[i] += roll * ri
         # reaction on the wall, and its moment about the wall's reference point
         w = wowner[k]
         wforce[w, 0] -= fx
@@ -237,7 +263,7 @@ def compute_forces(pos, vel, omg, frc, trq, rollm, rad, invm, mat, gravity, mtab
         wtorque[w, 0] -= ly * fz - lz * fy
         wtorque[w, 1] -= lz * fx - lx * fz
         wtorque[w, 2] -= lx * fy - ly * fx
-    return contacts, broken, w2max
+    return w2max
 
 
 @njit(inline="always", **JIT, cache=False)

@@ -37,7 +37,9 @@ CACHE = True
 #: by zero then gives inf/NaN, which the engine's NaN check reports)
 JIT = {"fastmath": FASTMATH, "error_model": "numpy"}
 
-_SOURCES = ("settings.py", "contact.py", "bond.py", "walls.py", "neighbours.py", "engine.py")
+_SOURCES = ("settings.py", "contact/__init__.py", "contact/normal_hertz.py",
+            "contact/tangential_history.py", "contact/rolling_cdt.py", "bond.py", "walls.py",
+            "neighbours.py", "engine.py")
 
 
 def source_hash() -> str:

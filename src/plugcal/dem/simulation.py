@@ -20,12 +20,12 @@ from .. import interrupts
 from ..errors import PlugcalError
 from . import settings  # noqa: F401  (configures the numba cache before numba compiles)
 from .bond import BOND_PARAM_WIDTH, bond_arrays, bond_parameters
+from .contact import pair_table
 from .engine import (LEFT_DOMAIN, NAN, OK, PAIR_OVERLAP, PAIR_UNSTABLE, WALL_OVERLAP,
                      WALL_UNSTABLE, advance, compute_forces)
 from .model import NORMAL_STRESS_MODES, Cone, FrustumMould, Plane, Scene
 from .neighbours import half_pairs, merge_history, wall_candidates
-from .properties import (bond_network_frequency, bond_time_limit, damping_factor,
-                         effective_shear, effective_youngs, rayleigh_time)
+from .properties import bond_network_frequency, bond_time_limit, rayleigh_time
 from .walls import CONE, GEOM_WIDTH, PLANE
 
 class SimulationError(PlugcalError):
@@ -126,21 +126,12 @@ class Simulation:
         if len(set(self.material_names)) != len(self.material_names):
             raise PlugcalError("materials: duplicate material name")
         self._mat_index = {n: k for k, n in enumerate(self.material_names)}
-        m = len(sc.materials)
-        tab = np.zeros((m, m, 5))
-        self._have_pair = np.zeros((m, m), bool)
         for it in sc.interactions:
             for name in (it.a, it.b):
                 if name not in self._mat_index:
                     raise PlugcalError(f"interactions: unknown material {name!r}")
-            a, b = self._mat_index[it.a], self._mat_index[it.b]
-            ma, mb = sc.materials[a], sc.materials[b]
-            row = (effective_youngs(ma.youngs, ma.poisson, mb.youngs, mb.poisson),
-                   effective_shear(ma.youngs, ma.poisson, mb.youngs, mb.poisson),
-                   damping_factor(it.restitution), it.static_friction, it.rolling_friction)
-            tab[a, b] = tab[b, a] = row
-            self._have_pair[a, b] = self._have_pair[b, a] = True
-        self._mtab = tab
+        # by named columns, each filled by the law that reads it (dem/contact/)
+        self._mtab, self._have_pair = pair_table(sc.materials, sc.interactions, self._mat_index)
 
     def _material_ids(self, names, where):
         ids = np.empty(len(names), np.int64)
