@@ -217,8 +217,11 @@ def recomputed(cfg, bbd_fit, optimised, tmp_path_factory):
 @pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_agree_with_the_published_files(recomputed, name):
-    """The fits go through BLAS (X'X and its inverse), whose last digits depend on the CPU's
-    kernels (the published run: an AVX-512 Xeon): every non-float field equal, every float
+    """The fits go through LAPACK and BLAS (statsmodels' pseudo-inverse of X; the published
+    files were written by the former solver, the inverse of X'X), whose last digits depend on
+    the solver and the CPU's kernels (the published run: an AVX-512 Xeon). Measured against
+    the published files: 5e-13 relative at most (the partial SS of a term 1e-5 of the total),
+    the chosen point 9e-15. Every non-float field equal, every float
     within 1e-10 relative of the published one (a sum of squares 1e-5 of the total loses
     digits to cancellation; the optimiser's other solutions converge to ~1e-11), the chosen
     point within 1e-13."""
@@ -237,11 +240,13 @@ def test_the_least_squares_results_agree_with_the_published_files(recomputed, na
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_equal_the_published_files_to_the_last_digit(recomputed, bbd_fit, name):
     """Where this CPU's BLAS reproduces the published coefficients bit for bit, every digit of
-    the published ANOVA, model and optimum comes out again."""
+    the published ANOVA, model and optimum comes out again (not before the files are
+    republished: they were fitted by the inverse of X'X, plugcal now fits by statsmodels'
+    pseudo-inverse)."""
     published_b = [c["coefficient"] for c in read("model.json")["coded_equation"]["coefficients"]]
     ours_b = [c["coefficient"] for c in recomputed["model.json"]["coded_equation"]["coefficients"]]
     if ours_b != published_b:
-        pytest.skip("this CPU's BLAS kernels give other last digits than the publishing machine's "
+        pytest.skip("this solver and CPU's BLAS kernels give other last digits than the publishing run's "
                     "(see test_the_least_squares_results_agree_with_the_published_files)")
     assert recomputed[name] == read(name)
 

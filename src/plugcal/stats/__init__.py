@@ -2,7 +2,7 @@
 
 Modules (import them directly; this package imports nothing heavy on its own)
 -------
-ols           least squares on an explicit design matrix: partial SS, PRESS, pure error, VIF
+ols           statsmodels OLS on an explicit design matrix, plus partial SS, PRESS, pure error, VIF
 equations     coded -> actual-unit polynomial expansion, equation text
 screening     :func:`screening.screening_anova` -> :class:`screening.ScreeningResult`
 quadratic     :func:`quadratic.fit_quadratic` -> :class:`quadratic.QuadraticResult`

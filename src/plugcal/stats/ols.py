@@ -1,63 +1,122 @@
-"""Ordinary least squares on an explicit design matrix (numpy), with the extras DOE needs.
+"""Ordinary least squares on an explicit design matrix (``statsmodels`` OLS), with the extras
+DOE needs.
 
-statsmodels' formula layer is bypassed on purpose: the design matrix is built column by
-column (so a squared term can never silently vanish, see statsmodels/patsy ``A**2``
-pitfalls) and every quantity Minitab / Design-Expert print - partial SS, PRESS, leverage,
-pure error - is computed here from the same matrices.
+statsmodels' formula layer is bypassed on purpose: the callers build the design matrix
+column by column (so a squared term can never silently vanish, see the patsy ``A**2``
+pitfall) and :func:`fit_ols` fits it with :class:`statsmodels.regression.linear_model.OLS`,
+whose results give the coefficients, their standard errors, t-tests and CIs, the residual
+mean square, R^2, the model F and the intervals at a point. Here stays only what statsmodels
+does not give on an explicit matrix: the Type III partial SS of one column, the leverages of
+a model rebuilt from stored (X'X)^-1 and PRESS from them (cross-checked against
+``results.f_test`` and ``get_influence`` in ``tests/stats/test_stats_ols.py``), and pure
+error by replicate groups.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Sequence
 
 import numpy as np
+from statsmodels.regression.linear_model import OLS, OLSResults
 
 from ..errors import PlugcalError
 
 
 @dataclass
 class OLSFit:
-    """Result of :func:`fit_ols`.
+    """Result of :func:`fit_ols`: the design, the solution and statsmodels' results on them.
+
+    What statsmodels gives is read from ``results``, which :meth:`from_solution` builds from
+    ``beta`` and ``cov_unscaled`` alone, and the rest (leverage, PRESS, partial SS) is computed
+    from the same two arrays, so a model rebuilt from stored coefficients gives the same
+    numbers, to the last digit, as the fit that stored them.
 
     Attributes
     ----------
+    X : ndarray, shape (n, p)
+        Design matrix (coded units).
+    y : ndarray, shape (n,)
+        Responses (the response's unit, e.g. N).
     terms : list of str
         Column labels of the design matrix (first is usually the intercept).
-    beta : ndarray
+    beta : ndarray, shape (p,)
         Least-squares coefficients.
-    fitted, resid : ndarray
-    n, p, df_resid : int
-    sse, mse, sst : float
-        Residual SS, residual mean square (nan if df_resid = 0), corrected total SS.
-    cov_unscaled : ndarray
-        (X'X)^-1.
-    leverage : ndarray
-        Hat-matrix diagonal h_ii.
+    cov_unscaled : ndarray, shape (p, p)
+        (X'X)^-1 (statsmodels' ``normalized_cov_params``).
+    results : statsmodels.regression.linear_model.OLSResults
+        The fit, for what the properties below do not list (``conf_int``, ``get_prediction``,
+        ``f_test``, ...). Not serialised: rebuilt from ``beta`` and ``cov_unscaled``.
     """
 
     X: np.ndarray = field(repr=False)
     y: np.ndarray = field(repr=False)
     terms: list[str]
     beta: np.ndarray
-    fitted: np.ndarray = field(repr=False)
-    resid: np.ndarray = field(repr=False)
-    n: int
-    p: int
-    df_resid: int
-    sse: float
-    mse: float
-    sst: float
     cov_unscaled: np.ndarray = field(repr=False)
-    leverage: np.ndarray = field(repr=False)
+    results: OLSResults = field(repr=False, compare=False)
+
+    @property
+    def n(self) -> int:
+        """Number of runs."""
+        return int(self.results.nobs)
+
+    @property
+    def p(self) -> int:
+        """Number of parameters (columns of X)."""
+        return self.X.shape[1]
+
+    @property
+    def df_resid(self) -> int:
+        """Residual degrees of freedom n - p."""
+        return int(self.results.df_resid)
+
+    @property
+    def fitted(self) -> np.ndarray:
+        """Fitted values X beta (response unit)."""
+        return self.results.fittedvalues
+
+    @property
+    def resid(self) -> np.ndarray:
+        """Residuals y - X beta (response unit)."""
+        return self.results.resid
+
+    @property
+    def sse(self) -> float:
+        """Residual sum of squares (response unit squared)."""
+        return float(self.results.ssr)
+
+    @property
+    def mse(self) -> float:
+        """Residual mean square SSE / (n - p) (response unit squared)."""
+        return float(self.results.mse_resid)
+
+    @property
+    def sst(self) -> float:
+        """Corrected total sum of squares (response unit squared)."""
+        return float(self.results.centered_tss)
 
     @property
     def se(self) -> np.ndarray:
-        """Standard errors of the coefficients, sqrt(MSE * diag((X'X)^-1))."""
-        return np.sqrt(self.mse * np.diag(self.cov_unscaled))
+        """Standard errors of the coefficients, sqrt(MSE diag((X'X)^-1))."""
+        return self.results.bse
+
+    @cached_property
+    def leverage(self) -> np.ndarray:
+        """Hat-matrix diagonal h_ii = x_i' (X'X)^-1 x_i [-].
+
+        From the stored (X'X)^-1: statsmodels' ``get_influence().hat_matrix_diag`` needs the
+        pseudo-inverse of a fresh fit, which a model rebuilt by :meth:`from_solution` has not.
+        """
+        return np.einsum("ij,jk,ik->i", self.X, self.cov_unscaled, self.X)
 
     def partial_ss(self, j: int) -> float:
-        """Type III (partial) SS of the single column j: beta_j^2 / [(X'X)^-1]_jj."""
+        """Type III (partial) SS of the single column j: beta_j^2 / [(X'X)^-1]_jj.
+
+        The extra SS of column j given all the others, which is MSE times the F of
+        ``results.f_test`` of beta_j = 0; statsmodels' ``anova_lm`` would need a formula.
+        """
         return float(self.beta[j] ** 2 / self.cov_unscaled[j, j])
 
     @property
@@ -68,36 +127,21 @@ class OLSFit:
             return float("inf")
         return float(np.sum((self.resid / one_minus_h) ** 2))
 
-    def x0_variance(self, x0: np.ndarray) -> float:
-        """x0' (X'X)^-1 x0 for a model row x0."""
-        x0 = np.asarray(x0, float)
-        return float(x0 @ self.cov_unscaled @ x0)
-
     @classmethod
     def from_solution(cls, X, y, terms: Sequence[str], beta, cov_unscaled) -> "OLSFit":
-        """The fit with the given coefficients and (X'X)^-1, every other field derived.
+        """The fit with the given coefficients and (X'X)^-1, statsmodels' results built on them.
 
         :func:`fit_ols` solves for ``beta`` and ``cov_unscaled`` and ends here;
         :meth:`~plugcal.stats.quadratic.QuadraticResult.from_dict` rebuilds a stored model
-        here from them, with the same arithmetic, so that a loaded model predicts to the
-        last digit as the fitted one did, without fitting again.
+        here from them, so that a loaded model predicts and gives intervals to the last digit
+        as the fitted one did, without fitting again.
         """
         X = np.asarray(X, float)
         y = np.asarray(y, float)
         beta = np.asarray(beta, float)
         cov = np.asarray(cov_unscaled, float)
-        n, p = X.shape
-        sst = float(np.sum((y - y.mean()) ** 2))
-        fitted = X @ beta
-        resid = y - fitted
-        sse = float(resid @ resid)
-        df_resid = n - p
-        mse = sse / df_resid
-        leverage = np.einsum("ij,jk,ik->i", X, cov, X)
-        return cls(
-            X=X, y=y, terms=list(terms), beta=beta, fitted=fitted, resid=resid, n=n, p=p,
-            df_resid=df_resid, sse=sse, mse=mse, sst=sst, cov_unscaled=cov, leverage=leverage,
-        )
+        results = OLSResults(OLS(y, X), beta, normalized_cov_params=cov)
+        return cls(X=X, y=y, terms=list(terms), beta=beta, cov_unscaled=cov, results=results)
 
 
 def _dependent_columns(X: np.ndarray, terms: Sequence[str]) -> str:
@@ -138,12 +182,11 @@ def fit_ols(X, y, terms: Sequence[str]) -> OLSFit:
     s = np.linalg.svd(X, compute_uv=False)
     if s[-1] <= max(n, p) * np.finfo(float).eps * s[0] * 1e3:
         raise PlugcalError(f"collinear design columns: {_dependent_columns(X, terms)}")
-    sst = float(np.sum((y - y.mean()) ** 2))
-    if sst <= 0.0:
+    if np.ptp(y) == 0.0:
         raise PlugcalError("the response is constant: nothing to analyse")
-    cov = np.linalg.inv(X.T @ X)
-    beta = cov @ (X.T @ y)
-    return OLSFit.from_solution(X, y, terms, beta, cov)
+    # statsmodels' default solver: beta = pinv(X) y, (X'X)^-1 = pinv(X) pinv(X)'
+    solved = OLS(y, X).fit()
+    return OLSFit.from_solution(X, y, terms, solved.params, solved.normalized_cov_params)
 
 
 def pure_error(points, y) -> tuple[float, int, int]:
@@ -172,13 +215,12 @@ def pure_error(points, y) -> tuple[float, int, int]:
 
 
 def vif(X: np.ndarray) -> np.ndarray:
-    """Variance inflation factors of the non-intercept columns 1..p-1 of X.
+    """Variance inflation factors [-] of the non-intercept columns 1..p-1 of X.
 
-    VIF_j = 1/(1 - R_j^2), R_j^2 from regressing column j on the other columns
-    (intercept included), i.e. the diagonal of the inverse correlation matrix.
+    VIF_j = 1/(1 - R_j^2), R_j^2 from regressing column j on the other columns (intercept
+    included): :func:`statsmodels.stats.outliers_influence.variance_inflation_factor`.
     """
-    Z = np.asarray(X, float)[:, 1:]
-    Zc = Z - Z.mean(axis=0)
-    norms = np.sqrt(np.sum(Zc**2, axis=0))
-    R = (Zc.T @ Zc) / np.outer(norms, norms)
-    return np.diag(np.linalg.inv(R))
+    from statsmodels.stats.outliers_influence import variance_inflation_factor
+
+    X = np.asarray(X, float)
+    return np.array([variance_inflation_factor(X, j) for j in range(1, X.shape[1])])

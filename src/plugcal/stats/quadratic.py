@@ -122,7 +122,8 @@ class QuadraticResult:
         return self.predict(self.levels.to_coded(x_natural))
 
     def prediction(self, x_coded, alpha: float | None = None, n_future: int = 1) -> dict:
-        """Point prediction with confidence and prediction intervals (Design-Expert "Point Prediction").
+        """Point prediction with confidence and prediction intervals (Design-Expert "Point Prediction"),
+        from statsmodels' ``get_prediction(...).summary_frame(alpha)``.
 
         Parameters
         ----------
@@ -136,20 +137,19 @@ class QuadraticResult:
         Returns
         -------
         dict
-            ``mean``, ``se_mean``, ``ci_low``, ``ci_high``, ``se_pred``, ``pi_low``, ``pi_high``,
-            ``df``, ``alpha``, ``n_future``.
+            ``mean``, ``se_mean``, ``ci_low``, ``ci_high``, ``se_pred``, ``pi_low``, ``pi_high``
+            (the response's unit), ``df``, ``alpha``, ``n_future``.
         """
         a = self.alpha if alpha is None else float(alpha)
-        x0 = model_matrix(x_coded, self.exponents)[0]
-        mean = float(x0 @ self.fit.beta)
-        v = self.fit.x0_variance(x0)
-        t = stats.t.ppf(1 - a / 2, self.fit.df_resid)
-        se_mean = float(np.sqrt(self.fit.mse * v))
-        se_pred = float(np.sqrt(self.fit.mse * (1.0 / n_future + v)))
+        # statsmodels divides the residual variance of the new observation by its weight:
+        # weight m is the mean of m future runs, variance MSE (1/m + x0'(X'X)^-1 x0)
+        pred = self.fit.results.get_prediction(model_matrix(x_coded, self.exponents), weights=n_future)
+        frame = pred.summary_frame(alpha=a).iloc[0]
         return {
-            "mean": mean, "se_mean": se_mean, "ci_low": mean - t * se_mean, "ci_high": mean + t * se_mean,
-            "se_pred": se_pred, "pi_low": mean - t * se_pred, "pi_high": mean + t * se_pred,
-            "df": self.fit.df_resid, "alpha": a, "n_future": int(n_future),
+            "mean": float(frame["mean"]), "se_mean": float(frame["mean_se"]),
+            "ci_low": float(frame["mean_ci_lower"]), "ci_high": float(frame["mean_ci_upper"]),
+            "se_pred": float(pred.se_obs[0]), "pi_low": float(frame["obs_ci_lower"]),
+            "pi_high": float(frame["obs_ci_upper"]), "df": self.fit.df_resid, "alpha": a, "n_future": int(n_future),
         }
 
     def actual_equation_in(self, levels: FactorLevels, response: str | None = None) -> dict:
@@ -185,10 +185,10 @@ class QuadraticResult:
     def from_dict(cls, d: Mapping) -> "QuadraticResult":
         """Rebuild a fitted model from :meth:`to_dict` output (e.g. ``results/bbd/model.json``).
 
-        Nothing is fitted again: the coefficients and (X'X)^-1 are the stored ones, and the
-        residuals, mean square and leverages are derived from them with the arithmetic of
-        :func:`fit_quadratic` (:meth:`OLSFit.from_solution`), so the loaded model predicts,
-        gives intervals and optimises to the last digit as the fitted one.
+        Nothing is fitted again: the coefficients and (X'X)^-1 are the stored ones, and
+        statsmodels' results are built on them as :func:`fit_quadratic` builds them
+        (:meth:`OLSFit.from_solution`), so the loaded model predicts, gives intervals and
+        optimises to the last digit as the fitted one.
 
         Raises
         ------
@@ -284,11 +284,10 @@ def fit_quadratic(
     def sig(pv):
         return None if pv is None or not np.isfinite(pv) else ("significant" if pv < alpha else "not significant")
 
+    res = fit.results
     rows = []
-    model_ss = fit.sst - fit.sse
-    fm = (model_ss / (p - 1)) / mse
-    pm = float(stats.f.sf(fm, p - 1, df_r))
-    rows.append(["Model", model_ss, p - 1, model_ss / (p - 1), fm, pm, sig(pm)])
+    pm = float(res.f_pvalue)
+    rows.append(["Model", float(res.ess), p - 1, float(res.mse_model), float(res.fvalue), pm, sig(pm)])
     for j in range(1, p):
         ss = fit.partial_ss(j)
         fv = ss / mse
@@ -316,16 +315,15 @@ def fit_quadratic(
     rows.append(["Cor Total", fit.sst, n - 1, np.nan, np.nan, np.nan, None])
     anova = pd.DataFrame(rows, columns=ANOVA_COLUMNS)
 
-    se = fit.se
-    t = stats.t.ppf(1 - alpha / 2, df_r)
+    ci = res.conf_int(alpha=alpha)
     coef = pd.DataFrame(
         {
             "Term": terms,
             "Coefficient Estimate": fit.beta,
             "df": 1,
-            "Standard Error": se,
-            "95% CI Low": fit.beta - t * se,
-            "95% CI High": fit.beta + t * se,
+            "Standard Error": fit.se,
+            "95% CI Low": ci[:, 0],
+            "95% CI High": ci[:, 1],
             "VIF": np.concatenate([[np.nan], vif(X)]),
         }
     )
@@ -341,8 +339,8 @@ def fit_quadratic(
         "Std. Dev.": sd,
         "Mean": mean,
         "C.V. %": 100 * sd / mean if mean != 0 else None,
-        "R-squared": 1 - fit.sse / fit.sst,
-        "Adjusted R-squared": 1 - mse / (fit.sst / (n - 1)),
+        "R-squared": float(res.rsquared),
+        "Adjusted R-squared": float(res.rsquared_adj),
         "Predicted R-squared": (1 - press / fit.sst) if np.isfinite(press) else None,
         "PRESS": press if np.isfinite(press) else None,
         "Adeq Precision": adeq,

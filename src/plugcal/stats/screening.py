@@ -201,14 +201,13 @@ def screening_anova(
     mse = fit.mse
     notes: list[str] = []
 
+    res = fit.results
     rows = []
-    model_ss = fit.sst - fit.sse
-    f_model = (model_ss / (p - 1)) / mse if mse > 0 else np.inf
-    rows.append(["Model", p - 1, model_ss, model_ss / (p - 1), f_model, stats.f.sf(f_model, p - 1, df_e)])
-    term_ss = []
+    # an exact fit (MSE = 0) has an infinite F, which statsmodels gives with a warning
+    f_model, p_model = (float(res.fvalue), float(res.f_pvalue)) if mse > 0 else (np.inf, 0.0)
+    rows.append(["Model", p - 1, float(res.ess), float(res.mse_model), f_model, p_model])
     for j, t in enumerate(terms, start=1):
         ss = fit.partial_ss(j)
-        term_ss.append(ss)
         fv = ss / mse if mse > 0 else np.inf
         rows.append([t, 1, ss, ss, fv, stats.f.sf(fv, 1, df_e)])
     rows.append(["Error", df_e, fit.sse, mse, np.nan, np.nan])
@@ -223,8 +222,7 @@ def screening_anova(
     anova = pd.DataFrame(rows, columns=ANOVA_COLUMNS)
 
     se = fit.se
-    tvals = fit.beta / se
-    pvals = 2 * stats.t.sf(np.abs(tvals), df_e)
+    tvals, pvals = res.tvalues, res.pvalues
     vifs = np.concatenate([[np.nan], vif(X)])
     coef = pd.DataFrame(
         {
@@ -241,8 +239,8 @@ def screening_anova(
     press = fit.press
     summary = {
         "S": float(np.sqrt(mse)),
-        "R-sq": 1 - fit.sse / fit.sst,
-        "R-sq(adj)": 1 - mse / (fit.sst / (n - 1)),
+        "R-sq": float(res.rsquared),
+        "R-sq(adj)": float(res.rsquared_adj),
         "R-sq(pred)": (1 - press / fit.sst) if np.isfinite(press) else None,
         "PRESS": press if np.isfinite(press) else None,
     }

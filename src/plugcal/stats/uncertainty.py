@@ -28,9 +28,9 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..errors import PlugcalError
-from .ols import OLSFit, pure_error
+from .ols import fit_ols, pure_error
 from .optimize import _nearest_on_level_set, level_set_points
-from .quadratic import QuadraticResult, model_matrix
+from .quadratic import QuadraticResult
 
 VERDICTS = ("determined", "determined given the others", "not determined")
 
@@ -113,11 +113,9 @@ def prediction_band_ranges(model: QuadraticResult, target: float, chosen_coded: 
 
 
 def refit(model: QuadraticResult, y) -> QuadraticResult:
-    """The model refitted to responses ``y`` on its own design matrix (no new design)."""
-    X, cov = model.fit.X, model.fit.cov_unscaled
-    y = np.asarray(y, float)
-    beta = cov @ (X.T @ y)
-    return dataclasses.replace(model, fit=OLSFit.from_solution(X, y, model.fit.terms, beta, cov))
+    """The model refitted to responses ``y`` (the response's unit, N) on its own design
+    matrix (no new design)."""
+    return dataclasses.replace(model, fit=fit_ols(model.fit.X, y, model.fit.terms))
 
 
 def quadratic_form(model: QuadraticResult) -> tuple[float, np.ndarray, np.ndarray]:
