@@ -175,8 +175,11 @@ def test_the_verification_t_test_uses_the_configured_alpha(cfg, tmp_path):
 
 # ---------------------------------------------------------------- the published numbers
 def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, tmp_path):
-    """Path, best step, the Box-Behnken and verification designs and the t-test come out of
-    elementwise arithmetic: the same to the last digit on any machine."""
+    """Path, best step, the Box-Behnken and verification designs come out of elementwise
+    arithmetic: the same to the last digit on any machine. So does the t-test, but the
+    published file was written by a hand-coded t = (m - mu0) / (s / sqrt n), and statsmodels'
+    ``DescrStatsW.ttest_mean``, which computes it now, does the same arithmetic in another
+    order: its standard error, t, p and CI differ in the last digit (2e-16 relative)."""
     pipeline.ascent_design(cfg, PUBLISHED / "anova.json", tmp_path / "ascent.csv", tmp_path / "a", tmp_path / "path.json")
     assert json.loads((tmp_path / "path.json").read_text()) == read("path.json")
     assert pd.read_csv(tmp_path / "ascent.csv").equals(pd.read_csv(PUBLISHED / "ascent_design.csv"))
@@ -189,7 +192,9 @@ def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, 
     pipeline.verify_ttest_stage(cfg, PUBLISHED / "verify_responses.csv", tmp_path / "ttest.json")
     fresh = json.loads((tmp_path / "ttest.json").read_text())
     # the published file predates the equivalence test, power and prediction interval (issue 22)
-    assert {k: fresh[k] for k in read("ttest.json")} == read("ttest.json")
+    differ = _floats_differ({k: fresh[k] for k in read("ttest.json")}, read("ttest.json"))
+    assert {d[0] for d in differ} <= {f"/one_sample/{k}" for k in ("se_mean", "t", "sig_two_tailed", "ci_low", "ci_high")}
+    assert all(abs(a - b) <= 1e-14 * abs(b) for _, a, b in differ), differ
     assert set(fresh) - set(read("ttest.json")) == {"equivalence", "power", "prediction_interval"}
 
 

@@ -25,11 +25,13 @@ def test_one_sample_closed_form():
     x = np.array([4.61, 4.70, 4.85])
     r = one_sample_ttest(x, 4.633)
     m, s, n = x.mean(), x.std(ddof=1), 3
+    # SPSS's fields by their closed forms (the test is statsmodels' DescrStatsW.ttest_mean)
     t = (m - 4.633) / (s / math.sqrt(n))
-    assert r.t == pytest.approx(t) and r.df == 2
-    assert r.sig_two_tailed == pytest.approx(2 * stats.t.sf(abs(t), 2))
+    assert r.t == pytest.approx(t, rel=1e-12) and r.df == 2 and r.se_mean == pytest.approx(s / math.sqrt(n), rel=1e-12)
+    assert r.sig_two_tailed == pytest.approx(2 * stats.t.sf(abs(t), 2), rel=1e-12)
     q = stats.t.ppf(0.975, 2)
-    assert (r.ci_low, r.ci_high) == pytest.approx((m - 4.633 - q * s / math.sqrt(3), m - 4.633 + q * s / math.sqrt(3)))
+    ci = (m - 4.633 - q * s / math.sqrt(3), m - 4.633 + q * s / math.sqrt(3))
+    assert (r.ci_low, r.ci_high) == pytest.approx(ci, rel=1e-12)
     ref = stats.ttest_1samp(x, 4.633)
     assert r.t == pytest.approx(ref.statistic) and r.sig_two_tailed == pytest.approx(ref.pvalue)
     with pytest.raises(PlugcalError):
@@ -42,15 +44,22 @@ def test_independent_pooled_welch_levene():
     a = np.array([4.61, 4.70, 4.85])
     b = np.array([4.5, 4.7, 4.6, 4.9, 4.4, 4.65, 4.8, 4.55, 4.7, 4.63])
     r = independent_ttest(a, b)
+    # the rows are statsmodels' CompareMeans: against scipy and the closed forms
     pooled = stats.ttest_ind(a, b, equal_var=True)
     welch = stats.ttest_ind(a, b, equal_var=False)
-    assert r.equal_variances_assumed.t == pytest.approx(pooled.statistic)
-    assert r.equal_variances_assumed.sig_two_tailed == pytest.approx(pooled.pvalue)
+    assert r.equal_variances_assumed.t == pytest.approx(pooled.statistic, rel=1e-12)
+    assert r.equal_variances_assumed.sig_two_tailed == pytest.approx(pooled.pvalue, rel=1e-12)
     assert r.equal_variances_assumed.df == 11
-    assert r.equal_variances_not_assumed.t == pytest.approx(welch.statistic)
-    assert r.equal_variances_not_assumed.sig_two_tailed == pytest.approx(welch.pvalue)
+    sp2 = (2 * a.var(ddof=1) + 9 * b.var(ddof=1)) / 11
+    se_p = math.sqrt(sp2 * (1 / 3 + 1 / 10))
+    d, q = a.mean() - b.mean(), stats.t.ppf(0.975, 11)
+    assert r.equal_variances_assumed.se_difference == pytest.approx(se_p, rel=1e-12)
+    assert (r.equal_variances_assumed.ci_low, r.equal_variances_assumed.ci_high) == pytest.approx((d - q * se_p, d + q * se_p), rel=1e-12)
+    assert r.equal_variances_not_assumed.t == pytest.approx(welch.statistic, rel=1e-12)
+    assert r.equal_variances_not_assumed.sig_two_tailed == pytest.approx(welch.pvalue, rel=1e-12)
     v1, v2 = a.var(ddof=1) / 3, b.var(ddof=1) / 10
-    assert r.equal_variances_not_assumed.df == pytest.approx((v1 + v2) ** 2 / (v1**2 / 2 + v2**2 / 9))
+    assert r.equal_variances_not_assumed.df == pytest.approx((v1 + v2) ** 2 / (v1**2 / 2 + v2**2 / 9), rel=1e-12)
+    assert r.equal_variances_not_assumed.se_difference == pytest.approx(math.sqrt(v1 + v2), rel=1e-12)
     # Levene on deviations from the mean = one-way ANOVA of |x - mean|
     za, zb = np.abs(a - a.mean()), np.abs(b - b.mean())
     assert r.levene_f == pytest.approx(stats.f_oneway(za, zb).statistic)
@@ -142,14 +151,14 @@ def test_verification_power_and_the_prediction_interval():
     assert p.margin == pytest.approx(0.23165) and p.sd == pytest.approx(sd)
     assert p.tost_power == pytest.approx(tost_power(0.0, sd, 3, 0.23165))
     assert tost_power(0.0, sd, p.n_for_tost_power_80 - 1, 0.23165) < 0.8 <= tost_power(0.0, sd, p.n_for_tost_power_80, 0.23165)
-    # the PI for one new specimen equals statsmodels' observation interval of an intercept-only OLS
-    import statsmodels.api as sm
+    # the PI (statsmodels' observation interval of the intercept-only OLS) in closed form,
+    # Hahn & Meeker's t s sqrt(1/n + 1/m): one new specimen, then the mean of m = n new
+    m = np.mean(x)
     pi = prediction_interval_of_mean(x, n_new=1)
-    frame = sm.OLS(np.asarray(x), np.ones((3, 1))).fit().get_prediction(np.ones((1, 1))).summary_frame(alpha=0.05)
-    assert (pi["low"], pi["high"]) == pytest.approx((frame["obs_ci_lower"][0], frame["obs_ci_upper"][0]))
-    # the mean of m new: half width t s sqrt(1/n + 1/m)
+    assert (pi["low"], pi["high"]) == pytest.approx((m - tq * sd * math.sqrt(4 / 3), m + tq * sd * math.sqrt(4 / 3)), rel=1e-12)
     pm = prediction_interval_of_mean(x)
-    assert pm["n_new"] == 3 and pm["high"] - pm["mean"] == pytest.approx(tq * sd * math.sqrt(2 / 3))
+    assert pm["n_new"] == 3 and pm["high"] - pm["mean"] == pytest.approx(tq * sd * math.sqrt(2 / 3), rel=1e-12)
+    assert pm["mean"] - pm["low"] == pytest.approx(tq * sd * math.sqrt(2 / 3), rel=1e-12)
 
 
 def test_the_welch_row_against_statsmodels():

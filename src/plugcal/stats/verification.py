@@ -5,6 +5,10 @@ SPSS One-Sample T Test: t = (mean - mu0)/(s/sqrt(n)), df = n-1, Sig. (2-tailed),
 Difference and the CI *of the difference*. SPSS Independent-Samples T Test: Levene's test
 on absolute deviations from the group **mean** (SPSS T-TEST; scipy's default is the
 median), then the "Equal variances assumed" (pooled) and "not assumed" (Welch) rows.
+The tests are statsmodels' (``DescrStatsW.ttest_mean``, ``CompareMeans.ttest_ind``, the TOST
+``DescrStatsW.ttost_mean``, ``statsmodels.stats.power.TTestPower``), Levene's is scipy's;
+written here are only the SPSS layout and the exact TOST power (Owen 1965), which
+statsmodels does not give.
 """
 
 from __future__ import annotations
@@ -82,28 +86,29 @@ class OneSampleTTest(_Flat):
 
 
 def one_sample_ttest(values: Sequence[float], test_value: float, confidence: float = 0.95) -> OneSampleTTest:
-    """One-sample t-test of replicate simulations against a reference value, SPSS fields.
+    """One-sample t-test of replicate simulations against a reference value, SPSS fields
+    (statsmodels ``DescrStatsW.ttest_mean`` and ``tconfint_mean``).
 
     Raises
     ------
     PlugcalError
         Fewer than 2 values, non-finite values, or zero spread (t undefined).
     """
+    from statsmodels.stats.weightstats import DescrStatsW
+
     x = _sample(values, "one-sample t-test")
-    n = len(x)
     m, s = float(x.mean()), float(x.std(ddof=1))
     if s == 0.0:
         raise PlugcalError("one-sample t-test: the replicates are identical (zero standard deviation)")
-    se = s / np.sqrt(n)
-    t = (m - test_value) / se
-    df = n - 1
-    p = float(2 * stats.t.sf(abs(t), df))
-    q = stats.t.ppf(0.5 + confidence / 2, df)
-    d = m - float(test_value)
+    d = DescrStatsW(x)
+    t, p, df = d.ttest_mean(float(test_value))
+    # SPSS gives the CI of the difference mean - test value, not of the mean
+    lo, hi = d.tconfint_mean(alpha=1.0 - confidence)
     return OneSampleTTest(
-        n=n, mean=m, std=s, se_mean=float(se), test_value=float(test_value), t=float(t), df=df,
-        sig_two_tailed=p, mean_difference=d, ci_low=float(d - q * se), ci_high=float(d + q * se),
-        confidence=float(confidence), relative_error_percent=relative_error_percent(test_value, m),
+        n=len(x), mean=m, std=s, se_mean=float(d.std_mean), test_value=float(test_value), t=float(t), df=int(df),
+        sig_two_tailed=float(p), mean_difference=m - float(test_value), ci_low=float(lo) - float(test_value),
+        ci_high=float(hi) - float(test_value), confidence=float(confidence),
+        relative_error_percent=relative_error_percent(test_value, m),
     )
 
 
@@ -166,35 +171,30 @@ class IndependentTTest:
 
 
 def independent_ttest(sim: Sequence[float], phys: Sequence[float], confidence: float = 0.95) -> IndependentTTest:
-    """Independent-samples t-test of simulations (group 1) vs physical replicates (group 2)."""
+    """Independent-samples t-test of simulations (group 1) vs physical replicates (group 2):
+    Levene's test (scipy, mean-centred) and statsmodels ``CompareMeans.ttest_ind`` pooled and
+    Welch, with ``tconfint_diff`` for the CIs of the difference [N]."""
+    from statsmodels.stats.weightstats import CompareMeans
+
     a = _sample(sim, "independent t-test (simulations)")
     b = _sample(phys, "independent t-test (physical replicates)")
-    n1, n2 = len(a), len(b)
-    m1, m2 = float(a.mean()), float(b.mean())
-    v1, v2 = float(a.var(ddof=1)), float(b.var(ddof=1))
-    if v1 == 0.0 and v2 == 0.0:
+    if a.var(ddof=1) == 0.0 and b.var(ddof=1) == 0.0:
         raise PlugcalError("independent t-test: both groups have zero spread")
-    d = m1 - m2
     lev = stats.levene(a, b, center="mean")
-    # pooled
-    df_p = n1 + n2 - 2
-    sp2 = ((n1 - 1) * v1 + (n2 - 1) * v2) / df_p
-    se_p = float(np.sqrt(sp2 * (1 / n1 + 1 / n2)))
-    t_p = d / se_p
-    # Welch-Satterthwaite
-    se_w = float(np.sqrt(v1 / n1 + v2 / n2))
-    df_w = (v1 / n1 + v2 / n2) ** 2 / ((v1 / n1) ** 2 / (n1 - 1) + (v2 / n2) ** 2 / (n2 - 1))
-    t_w = d / se_w
+    cm = CompareMeans.from_data(a, b)
+    m1, m2 = float(a.mean()), float(b.mean())
 
-    def row(label, t, df, se):
-        q = stats.t.ppf(0.5 + confidence / 2, df)
-        return TTestRow(label, float(t), float(df), float(2 * stats.t.sf(abs(t), df)), d, se, float(d - q * se), float(d + q * se))
+    def row(label, usevar, se):
+        # usevar "pooled": SPSS's "Equal variances assumed"; "unequal": Welch-Satterthwaite df
+        t, p, df = cm.ttest_ind(usevar=usevar)
+        lo, hi = cm.tconfint_diff(alpha=1.0 - confidence, usevar=usevar)
+        return TTestRow(label, float(t), float(df), float(p), m1 - m2, float(se), float(lo), float(hi))
 
     return IndependentTTest(
-        n1=n1, mean1=m1, std1=float(np.sqrt(v1)), n2=n2, mean2=m2, std2=float(np.sqrt(v2)),
+        n1=len(a), mean1=m1, std1=float(a.std(ddof=1)), n2=len(b), mean2=m2, std2=float(b.std(ddof=1)),
         levene_f=float(lev.statistic), levene_sig=float(lev.pvalue),
-        equal_variances_assumed=row("Equal variances assumed", t_p, df_p, se_p),
-        equal_variances_not_assumed=row("Equal variances not assumed", t_w, df_w, se_w),
+        equal_variances_assumed=row("Equal variances assumed", "pooled", cm.std_meandiff_pooledvar),
+        equal_variances_not_assumed=row("Equal variances not assumed", "unequal", cm.std_meandiff_separatevar),
         confidence=float(confidence), relative_error_percent=relative_error_percent(m2, m1),
     )
 
@@ -379,22 +379,25 @@ def prediction_interval_of_mean(values: Sequence[float], n_new: int | None = Non
                                 confidence: float = 0.95) -> dict:
     """Prediction interval [N] for the mean of ``n_new`` future replicates (default: as many
     as given): mean +- t(1 - alpha/2, n - 1) s sqrt(1/n + 1/n_new) (Hahn & Meeker, Statistical
-    Intervals, 1991, sec. 4.7).
+    Intervals, 1991, sec. 4.7), as statsmodels' observation interval of the intercept-only OLS.
 
     Returns
     -------
     dict
         ``mean, sd, n, n_new, confidence, low, high`` (N where dimensional).
     """
+    from statsmodels.regression.linear_model import OLS
+
     x = _sample(values, "prediction interval")
     n = len(x)
     m = n if n_new is None else int(n_new)
     if m < 1:
         raise PlugcalError(f"prediction interval: n_new must be >= 1, got {m}")
-    mean, sd = float(x.mean()), float(x.std(ddof=1))
-    half = float(stats.t.ppf(0.5 + confidence / 2, n - 1) * sd * np.sqrt(1.0 / n + 1.0 / m))
-    return {"mean": mean, "sd": sd, "n": n, "n_new": m, "confidence": float(confidence),
-            "low": mean - half, "high": mean + half}
+    # the intercept-only OLS: its observation interval with weight m is that of a mean of m
+    frame = OLS(x, np.ones((n, 1))).fit().get_prediction(np.ones((1, 1)), weights=m) \
+        .summary_frame(alpha=1.0 - confidence).iloc[0]
+    return {"mean": float(frame["mean"]), "sd": float(x.std(ddof=1)), "n": n, "n_new": m,
+            "confidence": float(confidence), "low": float(frame["obs_ci_lower"]), "high": float(frame["obs_ci_upper"])}
 
 
 @dataclass
