@@ -175,8 +175,11 @@ def test_the_verification_t_test_uses_the_configured_alpha(cfg, tmp_path):
 
 # ---------------------------------------------------------------- the published numbers
 def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, tmp_path):
-    """Path, best step, the Box-Behnken and verification designs and the t-test come out of
-    elementwise arithmetic: the same to the last digit on any machine."""
+    """Path, best step, the Box-Behnken and verification designs come out of elementwise
+    arithmetic: the same to the last digit on any machine. So does the t-test, but the
+    published file was written by a hand-coded t = (m - mu0) / (s / sqrt n), and statsmodels'
+    ``DescrStatsW.ttest_mean``, which computes it now, does the same arithmetic in another
+    order: its standard error, t, p and CI differ in the last digit (2e-16 relative)."""
     pipeline.ascent_design(cfg, PUBLISHED / "anova.json", tmp_path / "ascent.csv", tmp_path / "a", tmp_path / "path.json")
     assert json.loads((tmp_path / "path.json").read_text()) == read("path.json")
     assert pd.read_csv(tmp_path / "ascent.csv").equals(pd.read_csv(PUBLISHED / "ascent_design.csv"))
@@ -189,7 +192,9 @@ def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, 
     pipeline.verify_ttest_stage(cfg, PUBLISHED / "verify_responses.csv", tmp_path / "ttest.json")
     fresh = json.loads((tmp_path / "ttest.json").read_text())
     # the published file predates the equivalence test, power and prediction interval (issue 22)
-    assert {k: fresh[k] for k in read("ttest.json")} == read("ttest.json")
+    differ = _floats_differ({k: fresh[k] for k in read("ttest.json")}, read("ttest.json"))
+    assert {d[0] for d in differ} <= {f"/one_sample/{k}" for k in ("se_mean", "t", "sig_two_tailed", "ci_low", "ci_high")}
+    assert all(abs(a - b) <= 1e-14 * abs(b) for _, a, b in differ), differ
     assert set(fresh) - set(read("ttest.json")) == {"equivalence", "power", "prediction_interval"}
 
 
@@ -217,8 +222,11 @@ def recomputed(cfg, bbd_fit, optimised, tmp_path_factory):
 @pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_agree_with_the_published_files(recomputed, name):
-    """The fits go through BLAS (X'X and its inverse), whose last digits depend on the CPU's
-    kernels (the published run: an AVX-512 Xeon): every non-float field equal, every float
+    """The fits go through LAPACK and BLAS (statsmodels' pseudo-inverse of X; the published
+    files were written by the former solver, the inverse of X'X), whose last digits depend on
+    the solver and the CPU's kernels (the published run: an AVX-512 Xeon). Measured against
+    the published files: 5e-13 relative at most (the partial SS of a term 1e-5 of the total),
+    the chosen point 9e-15. Every non-float field equal, every float
     within 1e-10 relative of the published one (a sum of squares 1e-5 of the total loses
     digits to cancellation; the optimiser's other solutions converge to ~1e-11), the chosen
     point within 1e-13."""
@@ -237,11 +245,13 @@ def test_the_least_squares_results_agree_with_the_published_files(recomputed, na
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_equal_the_published_files_to_the_last_digit(recomputed, bbd_fit, name):
     """Where this CPU's BLAS reproduces the published coefficients bit for bit, every digit of
-    the published ANOVA, model and optimum comes out again."""
+    the published ANOVA, model and optimum comes out again (not before the files are
+    republished: they were fitted by the inverse of X'X, plugcal now fits by statsmodels'
+    pseudo-inverse)."""
     published_b = [c["coefficient"] for c in read("model.json")["coded_equation"]["coefficients"]]
     ours_b = [c["coefficient"] for c in recomputed["model.json"]["coded_equation"]["coefficients"]]
     if ours_b != published_b:
-        pytest.skip("this CPU's BLAS kernels give other last digits than the publishing machine's "
+        pytest.skip("this solver and CPU's BLAS kernels give other last digits than the publishing run's "
                     "(see test_the_least_squares_results_agree_with_the_published_files)")
     assert recomputed[name] == read(name)
 
