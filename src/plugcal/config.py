@@ -226,6 +226,23 @@ def check_workflow_config(config, files=(), user_files=(), log=None) -> None:
                 f"(not set in {', '.join(map(str, user_files))})")
     check_design(_with_defaults(config), source,
                  locate=(lambda keys: _source_of(keys, files)) if files else None)
+    check_targets(config, source)
+
+
+def check_targets(cfg, source="config") -> None:
+    """``targets:`` before any job: every listed feature has a target, and the measured
+    curves (when given) are readable, and every listed feature is defined on each."""
+    from .pipeline import target_goals
+    from .specimen.setup import puncture_spec_from_config
+
+    try:
+        # the feature windows, which the schema cannot order (start < end)
+        puncture_spec_from_config({"puncture": dict(cfg.get("puncture") or {})})
+        if not (cfg.get("targets") or {}):
+            return          # today's calibration: the peak alone, its target target_force
+        target_goals(cfg)
+    except PlugcalError as exc:
+        raise PlugcalError(f"{source}: {exc}") from None
 
 
 def _with_defaults(config) -> dict:

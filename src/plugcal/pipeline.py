@@ -203,11 +203,16 @@ def screening_table(cfg) -> pd.DataFrame:
 
 
 def collect_responses(design_csv, run_dirs, out_csv):
-    """Design table + the response and run statistics of every DEM job."""
+    """Design table + the response and run statistics of every DEM job, then its curve
+    features (:data:`plugcal.specimen.features.FEATURES`, SI; ``peak_force_n`` is
+    ``max_force_n``)."""
+    from .specimen.features import FEATURES
+
     design = pd.read_csv(design_csv)
     rows = []
     for d in run_dirs:
         res = read_json(Path(d) / "result.json")
+        feats = {k: np.nan if v is None else v for k, v in (res.get("features") or {}).items()}
         rows.append({RESPONSE: res["max_force_n"],
                      "displacement_at_max_mm": res["displacement_at_max_m"] * 1e3,
                      "max_force_unsmoothed_n": res["max_force_unsmoothed_n"],
@@ -217,7 +222,10 @@ def collect_responses(design_csv, run_dirs, out_csv):
                      "bonds_broken_at_max": res.get("bonds_broken_at_max"),
                      "lost_particles_at_max": res.get("lost_particles_at_max"),
                      "dt_s": res["dt_s"], "steps": res["steps"],
-                     "dem_wall_s": res["wall_seconds"]})
+                     "dem_wall_s": res["wall_seconds"],
+                     # the curve features (specimen.features), SI, after today's columns;
+                     # empty for a result.json written before the DEM runs recorded them
+                     **{k: feats.get(k, np.nan) for k in FEATURES}})
     if len(rows) != len(design):
         raise PlugcalError(f"{design_csv}: {len(design)} runs but {len(rows)} results")
     atomic_write_csv(out_csv, pd.concat([design, pd.DataFrame(rows)], axis=1))
@@ -449,6 +457,89 @@ def optimise_stage(cfg, model_json, out_json, contour_png, uncertainty_json=None
         band = (unc["band"]["low"], unc["band"]["high"])
     atomic_write_bytes(contour_png, level_set_contours(model, target, chosen_coded=chosen,
                                                        response_label="max puncture force [N]", band=band))
+
+
+# ---------------------------------------------------------------- curve features and targets
+def target_features(cfg) -> list[str]:
+    """The features the calibration matches (``targets.features``; default the peak alone)."""
+    from .specimen.features import PEAK
+
+    return list((cfg.get("targets") or {}).get("features") or [PEAK])
+
+
+def measured_features(paths, puncture_cfg=None) -> tuple[pd.DataFrame, dict]:
+    """The curve features of every measured replicate and their spread.
+
+    Parameters
+    ----------
+    paths : sequence of path
+        Texture-analyser exports (:mod:`plugcal.stats.measured_curves`).
+    puncture_cfg : dict, optional
+        The config's ``puncture`` section: its feature windows are the DEM runs' own.
+
+    Returns
+    -------
+    (DataFrame, dict)
+        One row per replicate (``replicate`` and :data:`~plugcal.specimen.features.FEATURES`,
+        SI), and ``{feature: spread}`` (:func:`~plugcal.stats.measured_curves.replicate_spread`)
+        of the features defined on every replicate.
+    """
+    import math
+
+    from .specimen.features import FEATURES, curve_features, windows_of
+    from .specimen.setup import puncture_spec_from_config
+    from .stats.measured_curves import read_measured_curves, replicate_spread
+
+    windows = windows_of(puncture_spec_from_config({"puncture": dict(puncture_cfg or {})}))
+    curves = read_measured_curves(paths)
+    rows = [{"replicate": c.label, **curve_features(c.displacement_m, c.force_n, **windows, where=c.label)}
+            for c in curves]
+    table = pd.DataFrame(rows, columns=["replicate", *FEATURES])
+    spread = {f: replicate_spread(dict(zip(table["replicate"], table[f])), f) for f in FEATURES
+              if all(math.isfinite(v) for v in table[f])}
+    return table, spread
+
+
+def target_goals(cfg) -> dict:
+    """Every listed feature's goal: ``target`` [SI] and where it comes from, the
+    desirability settings of ``targets.desirability`` and, with measured curves, its spread.
+
+    The peak's target is ``target_force``; another feature's is its ``target`` or else the
+    mean of ``targets.measured_curves``.
+
+    Raises
+    ------
+    PlugcalError
+        A feature without a target (no ``target`` and no measured curves), or undefined on
+        a measured replicate; and any problem of the measured files.
+    """
+    from .specimen.features import PEAK
+    from .stats.measured_curves import replicate_spread
+
+    tg = cfg.get("targets") or {}
+    features = target_features(cfg)
+    paths = list(tg.get("measured_curves") or [])
+    spread = {}
+    if paths:
+        table, spread = measured_features(paths, cfg.get("puncture"))
+        for f in features:       # a listed feature must be defined on every replicate
+            if f not in spread:
+                replicate_spread(dict(zip(table["replicate"], table[f])), f)
+    goals = {}
+    for f in features:
+        des = dict((tg.get("desirability") or {}).get(f) or {})
+        given = des.pop("target", None)
+        if f == PEAK:
+            target, source = float(cfg["target_force"]), "target_force"
+        elif given is not None:
+            target, source = float(given), f"targets.desirability.{f}.target"
+        elif f in spread:
+            target, source = spread[f]["mean"], "mean of targets.measured_curves"
+        else:
+            raise PlugcalError(f"targets.features lists {f}: it needs targets.desirability.{f}.target "
+                               f"or targets.measured_curves (the measured mean)")
+        goals[f] = {"target": target, "source": source, **des, "measured": spread.get(f)}
+    return goals
 
 
 # ---------------------------------------------------------------- verification

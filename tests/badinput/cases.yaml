@@ -530,3 +530,71 @@ cases:
       {name: X4, key: critical_normal_stress, low: 2200.0, high: 3000.0, unit: Pa},
       {name: X5, key: critical_tangential_stress, low: 2200.0, high: 3000.0, unit: Pa}]}}}
     expect: "factors: no factor sets the bond parameter bond_radius"
+  # ------------------------------------ targets: and measured curves (issue 23, item 1)
+  - id: workflow-curve-text-cell
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, initial_stiffness_n_per_m], measured_curves: [c.csv]}\n"
+      c.csv: "# TMS-Pro export\ndisplacement_mm,force_n\n0,0.34\n0.3,abc\n0.6,0.2\n"
+    expect: "c.csv, line 4: non-numeric cell 'abc' in column force_n"
+  - id: workflow-curve-not-monotone
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, work_to_peak_j], measured_curves: [c.csv]}\n"
+      c.csv: "displacement_mm_A,force_n_A,displacement_mm_B,force_n_B\n0,0.34,0,0.34\n0.3,2.0,0.3,2.0\n0.2,1.0,0.6,1.0\n"
+    expect: "c.csv:A: displacement is not increasing at sample 3 (0.0003 then 0.0002 m)"
+  - id: workflow-curve-no-peak
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, work_to_peak_j], measured_curves: [c.csv]}\n"
+      c.csv: "displacement_mm_A,force_n_A,displacement_mm_B,force_n_B\n0,0.34,0,0.34\n0.3,2.0,0.3,2.0\n0.6,3.0,0.6,1.0\n"
+    expect: "c.csv: replicate A: no peak (the force still rises at the last sample, 0.6 mm)"
+  - id: workflow-curve-one-replicate
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, work_to_peak_j], measured_curves: [c.csv]}\n"
+      c.csv: "displacement_mm,force_n\n0,0.34\n0.3,2.0\n0.6,1.0\n"
+    expect: "1 replicate(s); the spread of a feature needs at least 2"
+  - id: workflow-curve-empty-cell-inside
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, work_to_peak_j], measured_curves: [c.csv]}\n"
+      c.csv: "displacement_mm_A,force_n_A,displacement_mm_B,force_n_B\n0,0.34,0,0.34\n0.3,,0.3,2.0\n0.6,1.0,0.6,1.0\n"
+    expect: "c.csv, line 3: empty cell in column force_n_A"
+  - id: workflow-curve-header-not-pairs
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, work_to_peak_j], measured_curves: [c.csv]}\n"
+      c.csv: "Force (N),Distance (mm)\n0.34,0\n2.0,0.3\n1.0,0.6\n"
+    expect: "c.csv, line 1: columns 1-2 are 'Force (N)', 'Distance (mm)'; expected displacement_mm<label>, force_n<label>"
+  - id: workflow-curve-missing
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, work_to_peak_j], measured_curves: [nowhere.csv]}\n"
+    expect: "measured curve file not found: nowhere.csv"
+  - id: workflow-curve-window-leaves-the-curve
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, residual_force_n], measured_curves: [c.csv]}\n"
+      c.csv: "displacement_mm_A,force_n_A,displacement_mm_B,force_n_B\n0,0.34,0,0.34\n0.3,2.0,0.3,2.0\n0.6,1.0,0.6,1.0\n"
+    expect: "residual_force_n is undefined for replicate c.csv:A"
+  - id: workflow-target-feature-without-target
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, initial_stiffness_n_per_m]}\n"
+    expect: "targets.features lists initial_stiffness_n_per_m: it needs targets.desirability.initial_stiffness_n_per_m.target or targets.measured_curves"
+  - id: workflow-target-feature-unknown
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {features: [peak_force_n, stiffness]}\n"
+    expect: "targets.features"
+  - id: workflow-target-importance-six
+    workflow: [user.yaml]
+    files:
+      user.yaml: "targets: {desirability: {peak_force_n: {importance: 6}}}\n"
+    expect: "targets.desirability.peak_force_n.importance"
+  - id: workflow-stiffness-window-reversed
+    workflow: [user.yaml]
+    files:
+      user.yaml: "puncture: {stiffness_window_start: 3.0e-3, stiffness_window_end: 1.0e-3}\n"
+    expect: "puncture.stiffness_window_start/_end: needs 0 <= start < end [m], got [0.003, 0.001]"

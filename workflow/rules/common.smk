@@ -54,6 +54,7 @@ KERNEL_SOURCES = [
         "dem/simulation.py",
         "dem/walls.py",
         "specimen/block.py",
+        "specimen/features.py",
         "specimen/packing.py",
         "specimen/puncture.py",
         "specimen/setup.py",

@@ -80,6 +80,11 @@ properties:
       support: {enum: [free, tray], default: free}
       dynamic_friction: {enum: [rolling, ignored], default: rolling}
       peak_series: {enum: [smoothed, interval, sampled], default: smoothed}
+      # the curve features (plugcal.specimen.features), of a DEM run and of a measured curve
+      stiffness_window_start: {description: "initial stiffness: window start [m of stroke from the trigger]", type: number, minimum: 0, default: 0.0}
+      stiffness_window_end: {description: "initial stiffness: window end [m of stroke from the trigger]", type: number, exclusiveMinimum: 0, default: 2.0e-3}
+      residual_window_start: {description: "residual force: window start [m after the peak]", type: number, minimum: 0, default: 2.0e-3}
+      residual_window_end: {description: "residual force: window end [m after the peak]", type: number, exclusiveMinimum: 0, default: 5.0e-3}
       cone:
         type: object
         additionalProperties: false
@@ -150,3 +155,46 @@ properties:
       physical_csv: {type: [string, "null"], default: null}
       # TOST equivalence margin, relative to target_force (0.05 = +-5 %)
       equivalence_margin: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+  targets:
+    description: "the curve features the calibration matches (plugcal.specimen.features); the peak's target is target_force"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      features:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [peak_force_n, peak_displacement_m, work_to_peak_j, initial_stiffness_n_per_m, residual_force_n]}
+        default: [peak_force_n]
+      measured_curves:
+        description: "texture-analyser exports (docs/data/measured_curves.md): the targets of the features other than the peak"
+        type: array
+        items: {type: string}
+        default: []
+      desirability:
+        description: "Design-Expert's goal of each feature: target is best (YAML anchors: one definition of the goal keys)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          peak_force_n:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties: &goal
+              importance: {description: "Design-Expert importance 1..5 (+ .. +++++): the exponent of d in the composite D", type: integer, minimum: 1, maximum: 5, default: 3}
+              weight_low: {description: "shape exponent of d below the target", type: number, minimum: 0.1, maximum: 10, default: 1.0}
+              weight_high: {description: "shape exponent of d above the target", type: number, minimum: 0.1, maximum: 10, default: 1.0}
+              low: {description: "lower limit (d = 0 below) [SI]; null: the observed minimum of the design", type: [number, "null"], default: null}
+              high: {description: "upper limit (d = 0 above) [SI]; null: the observed maximum of the design", type: [number, "null"], default: null}
+          peak_displacement_m: &measured_goal
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              <<: *goal
+              target: {description: "target value [SI]; null: the mean of the measured curves", type: [number, "null"], default: null}
+          work_to_peak_j: *measured_goal
+          initial_stiffness_n_per_m: *measured_goal
+          residual_force_n: *measured_goal

@@ -23,6 +23,11 @@ inflate it): the reaction on the cone is averaged over every output interval (1 
 ``smoothing_stroke`` of stroke (default 0.5 mm); the maximum of that smoothed curve over
 the forward stroke is ``max_force_n``. Also reported: the unsmoothed maximum of the
 interval means and the maximum of the 10 Hz samples that the physical test records.
+``result.json`` also holds the curve's ``features`` (:mod:`plugcal.specimen.features`:
+peak, its displacement, the work to it, the initial stiffness over
+``stiffness_window_start``–``_end`` of stroke, the residual force over
+``residual_window_start``–``_end`` after the peak), read from the same series as
+``max_force_n`` (``peak_series``), so ``features["peak_force_n"]`` is ``max_force_n``.
 
 Time step: with ``dt: auto`` the step is chosen before the run (Rayleigh time, bond
 network), but a contact squeezed by the cone stiffens with its overlap; when the engine's
@@ -43,6 +48,7 @@ import pandas as pd
 from ..errors import PlugcalError
 from .. import __version__
 from .block import Block, block_scene
+from .features import check_window, curve_features, windows_of
 
 #: the six bonding factors of the paper (Table 2), SI units
 FACTOR_KEYS = ("contact_radius", "normal_stiffness", "tangential_stiffness",
@@ -191,6 +197,10 @@ class PunctureSpec:
     support: str = "free"
     dynamic_friction: str = "rolling"
     peak_series: str = "smoothed"
+    stiffness_window_start: float = 0.0
+    stiffness_window_end: float = 2.0e-3
+    residual_window_start: float = 2.0e-3
+    residual_window_end: float = 5.0e-3
     cone: ConeSpec = field(default_factory=ConeSpec)
 
     def validate(self):
@@ -214,6 +224,8 @@ class PunctureSpec:
                 raise PlugcalError(f"puncture.{key} must be in (0, 1), got {getattr(self, key)!r}")
         if self.start_gap < 0:
             raise PlugcalError("puncture.start_gap must be >= 0")
+        for key, (a, b) in windows_of(self).items():
+            check_window((a, b), f"puncture.{key.replace('_window_m', '_window_start/_end')}")
         if not self.max_contact_stability >= 0:
             raise PlugcalError(f"puncture.max_contact_stability must be >= 0 (0 = off), got "
                                f"{self.max_contact_stability!r}")
@@ -418,6 +430,12 @@ def _puncture(block, params, spec, dt, materials, interactions, progress, snapsh
     wall = time.perf_counter() - t_wall
     peaks = {"smoothed": float(smooth[imax]), "interval": float(f_mean[forward].max()),
              "sampled": float(samples["force_n"].max())}
+    # the curve features of the series the peak is read from, so that peak_force_n is
+    # max_force_n itself (specimen.features: the code that reads a measured curve)
+    series = {"smoothed": (disp[forward], smooth[forward]), "interval": (disp[forward], f_mean[forward]),
+              "sampled": (samples["displacement_m"].to_numpy(), samples["force_n"].to_numpy())}
+    features = curve_features(*series[spec.peak_series], **windows_of(spec),
+                              where=f"the {spec.peak_series} force series")
     result = {
         "max_force_n": peaks[spec.peak_series],
         "max_force_smoothed_n": peaks["smoothed"],
@@ -425,6 +443,7 @@ def _puncture(block, params, spec, dt, materials, interactions, progress, snapsh
         "max_force_unsmoothed_n": peaks["interval"],
         "max_force_sampled_10hz_n": peaks["sampled"],
         "force_protocol": _force_protocol(spec),
+        "features": features,
         "block_height_m": height,
         "stroke_m": stroke,
         "trigger_time_s": t_trig,
