@@ -417,23 +417,48 @@ def bbd_design(cfg, best_json, out_csv, points_dir):
     _finish_design(out, cfg, out_csv, points_dir)
 
 
-def fit_bbd_stage(cfg, best_json, responses_csv, out_json):
-    """Design-Expert-style quadratic fit, ANOVA and equations (Table 8, Eq. 2)."""
+def fit_bbd_stage(cfg, best_json, responses_csv, out_json, features_json=None):
+    """Design-Expert-style quadratic fit, ANOVA and equations (Table 8, Eq. 2).
+
+    With ``features_json``: also one surface per feature of ``targets.features`` other than
+    the peak (whose surface is ``out_json``), ``{feature: model}``; ``{}`` for the peak alone.
+    """
+    import math
+
+    from .specimen.features import PEAK
     from .stats.quadratic import fit_quadratic
 
     lv = _bbd_levels(best_json)
     data = pd.read_csv(responses_csv)
     res = fit_quadratic(data, list(lv.names), RESPONSE, levels=lv, alpha=alpha_of(cfg))
+    others = [f for f in target_features(cfg) if f != PEAK]
+    for f in others:
+        if f not in data or not all(math.isfinite(v) for v in data[f]):
+            bad = [] if f not in data else [int(r) for r, v in zip(data["run"], data[f]) if not math.isfinite(v)]
+            raise PlugcalError(f"{responses_csv}: feature {f} is undefined in run(s) {bad or 'all'} "
+                               f"(a window of it leaves the simulated curve: puncture.*_window_*)")
+    models = {f: fit_quadratic(data, list(lv.names), f, levels=lv, alpha=alpha_of(cfg)) for f in others}
     atomic_write_json(out_json, res.to_dict())
+    if features_json is not None:
+        atomic_write_json(features_json, {f: m.to_dict() for f, m in models.items()})
     return res
 
 
-def optimise_stage(cfg, model_json, out_json, contour_png, uncertainty_json=None):
+def optimise_stage(cfg, model_json, out_json, contour_png, uncertainty_json=None, features_json=None):
     """Desirability optimisation of the fitted surface (``model.json`` of :func:`fit_bbd_stage`,
     loaded, not fitted again) to the target force; with ``uncertainty_json`` also how well
     the data determine each calibrated factor (:func:`plugcal.stats.uncertainty.parameter_uncertainty`:
     the prediction band and a parametric bootstrap of ``optimise.bootstrap_draws`` refits,
-    seeded by ``seed``), and the band drawn on the level set."""
+    seeded by ``seed``), and the band drawn on the level set.
+
+    When ``targets.features`` lists more than the peak: the multi-response optimisation
+    (:func:`optimise_multi_stage`, on the surfaces of ``features_json`` from
+    :func:`fit_bbd_stage`) instead; with the peak alone, today's optimisation, unchanged."""
+    from .specimen.features import PEAK
+
+    if target_features(cfg) != [PEAK]:
+        return optimise_multi_stage(cfg, model_json, features_json, out_json, contour_png,
+                                    uncertainty_json)
     from .report.figures import level_set_contours
     from .stats.optimize import optimize_to_target
     from .stats.quadratic import QuadraticResult
@@ -540,6 +565,57 @@ def target_goals(cfg) -> dict:
                                f"or targets.measured_curves (the measured mean)")
         goals[f] = {"target": target, "source": source, **des, "measured": spread.get(f)}
     return goals
+
+
+def optimise_multi_stage(cfg, model_json, features_json, out_json, contour_png, uncertainty_json=None):
+    """Design-Expert's multi-response optimisation (:func:`plugcal.stats.multiresponse.optimize_multi`):
+    the peak's surface ``model_json`` and the other features' ``features_json``
+    (:func:`fit_bbd_stage`), each feature's goal from :func:`target_goals`, the composite
+    desirability maximised.
+
+    ``optimum.json``: the multi-response result, its joint uncertainty, the measured spread
+    of each target, and ``chosen.predicted``, the peak force predicted at the chosen point
+    (which the report and the verification read). ``uncertainty.json``: the peak force's own
+    view of the chosen point (:func:`~plugcal.stats.uncertainty.parameter_uncertainty`, its
+    ``scope`` says so: its bootstrap re-runs the single-response rule). The contour plot is
+    the peak's level set with the chosen point.
+    """
+    from .report.figures import level_set_contours
+    from .specimen.features import PEAK, UNITS
+    from .stats.multiresponse import goal_with_limits, optimize_multi
+    from .stats.quadratic import QuadraticResult
+
+    peak = QuadraticResult.from_dict(read_json(model_json))
+    goals_cfg = target_goals(cfg)
+    fitted = read_json(features_json) if features_json is not None else {}
+    missing = [f for f in goals_cfg if f != PEAK and f not in fitted]
+    if missing:
+        raise PlugcalError(f"{features_json}: no fitted surface of {', '.join(missing)} (rerun fit_bbd)")
+    models = {f: peak if f == PEAK else QuadraticResult.from_dict(fitted[f]) for f in goals_cfg}
+    goals = {f: goal_with_limits(models[f], g["target"], g["weight_low"], g["weight_high"], g["importance"],
+                                 g.get("low"), g.get("high"), name=f"targets.{f} [{UNITS[f]}]")
+             for f, g in goals_cfg.items()}
+    opt = cfg["optimise"]
+    res = optimize_multi(models, goals, n_starts=int(opt["starts"]), seed=int(cfg["seed"]), rule=opt["rule"])
+    chosen = [res["chosen"]["coded"][f] for f in peak.factors]
+    target = float(cfg["target_force"])
+    res["chosen"]["predicted"] = float(peak.predict(chosen)[0])
+    res["chosen"]["prediction"] = peak.prediction(chosen)
+    res["targets"] = {f: {"target": g["target"], "source": g["source"], "measured": g["measured"]}
+                      for f, g in goals_cfg.items()}
+    atomic_write_json(out_json, res)
+    band = None
+    if uncertainty_json is not None:
+        from .stats.uncertainty import parameter_uncertainty
+
+        unc = parameter_uncertainty(peak, target, chosen, rule=opt["rule"],
+                                    n_draws=int(opt.get("bootstrap_draws", 500)), seed=int(cfg["seed"]))
+        unc["scope"] = ("the peak force alone at the multi-response point (its bootstrap re-runs the "
+                        "single-response rule); the joint uncertainty is optimum.json's joint_uncertainty")
+        atomic_write_json(uncertainty_json, unc)
+        band = (unc["band"]["low"], unc["band"]["high"])
+    atomic_write_bytes(contour_png, level_set_contours(peak, target, chosen_coded=chosen,
+                                                       response_label="max puncture force [N]", band=band))
 
 
 # ---------------------------------------------------------------- verification

@@ -149,13 +149,13 @@ def bbd_design(cfg, i, o):
 def fit_bbd(cfg, i, o):
     from .pipeline import fit_bbd_stage
 
-    fit_bbd_stage(cfg, i.best, i.responses, o[0])
+    fit_bbd_stage(cfg, i.best, i.responses, o.model, o.features)
 
 
 def optimise(cfg, i, o):
     from .pipeline import optimise_stage
 
-    optimise_stage(cfg, i.model, o.optimum, o.contour, o.uncertainty)
+    optimise_stage(cfg, i.model, o.optimum, o.contour, o.uncertainty, i.features)
 
 
 def verify_design(cfg, i, o):

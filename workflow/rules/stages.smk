@@ -119,12 +119,14 @@ rule fit_bbd:
         best="results/ascent/best.json",
         responses="results/bbd/responses.csv",
     output:
-        report("results/bbd/model.json", caption="../report/bbd.rst", category="Box-Behnken"),
+        model=report("results/bbd/model.json", caption="../report/bbd.rst", category="Box-Behnken"),
+        # one surface per feature of targets.features other than the peak ({} by default)
+        features="results/bbd/feature_models.json",
     log:
         "logs/fit_bbd.log",
     params:
         code=code_of("fit_bbd"),
-        cfg=cfg_slice("screening"),
+        cfg=cfg_slice("screening", "targets"),
     message:
         "Stage bbd: quadratic fit and ANOVA (Table 8, Eq. 2)"
     conda:
@@ -136,6 +138,9 @@ rule fit_bbd:
 rule optimise:
     input:
         model="results/bbd/model.json",
+        # read only when targets.features lists more than the peak (multi-response)
+        features="results/bbd/feature_models.json",
+        measured=config["targets"]["measured_curves"],
     output:
         optimum=report("results/optimum/optimum.json", caption="../report/optimum.rst", category="Optimum"),
         contour=report("results/optimum/level_set.png", caption="../report/optimum.rst", category="Optimum"),
@@ -144,7 +149,7 @@ rule optimise:
         "logs/optimise.log",
     params:
         code=code_of("optimise"),
-        cfg=cfg_slice("optimise", "target_force", "seed"),
+        cfg=cfg_slice("optimise", "target_force", "seed", "targets", "puncture"),
     message:
         "Stage optimum: desirability optimisation to the target force"
     conda:

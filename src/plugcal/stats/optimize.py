@@ -28,24 +28,11 @@ from scipy import optimize
 from ..errors import PlugcalError
 from ..summary import text_summary
 from .quadratic import QuadraticResult
+# its home is stats.desirability (with the composite D); imported here for the optimiser
+# and for the callers that import it from here
+from .desirability import target_desirability  # noqa: F401
 
 RULES = ("center", "nearest_to", "first")
-
-
-def target_desirability(y, low: float, target: float, high: float, weight_low: float = 1.0, weight_high: float = 1.0):
-    """Derringer-Suich two-sided target desirability.
-
-    d = ((y - L)/(T - L))^w1 on [L, T], ((U - y)/(U - T))^w2 on [T, U], 0 outside.
-    """
-    if not low < target < high:
-        raise PlugcalError(f"target desirability needs low < target < high, got {low}, {target}, {high}")
-    y = np.asarray(y, float)
-    d = np.zeros_like(y)
-    lo = (y >= low) & (y <= target)
-    hi = (y > target) & (y <= high)
-    d[lo] = ((y[lo] - low) / (target - low)) ** weight_low
-    d[hi] = ((high - y[hi]) / (high - target)) ** weight_high
-    return d
 
 
 @dataclass
