@@ -1,13 +1,16 @@
 """What the bond kernel's model switches cost on the default path, side by side.
 
-    .venv/bin/python benchmarks/bond_switches_cost.py [--before cedfde4] [--repeat 300]
+    .venv/bin/python benchmarks/bond_switches_cost.py [--before cedfde4] [--selects e1d9058]
+                                                       [--repeat 300]
 
 The bond update of ``--before`` (the kernel before the separation cutoff and the legacy
-API switches) and of this checkout step the paper-scale block bonded at the paper's
-optimum (contact radius 1.6 mm, 29 061 bonds) with the same random velocities; both must
-give the same particle loads to the last bit, then each call is timed alternately
-(median of ``--repeat`` calls, loads frozen by dt = 1e-12 s, one thread). Printed: the
-median per call of each and their ratio; then the same for this checkout with
+API switches), of ``--selects`` (those switches computed for every bond and selected,
+before the kernel was specialised per switch combination) and of this checkout step the
+paper-scale block bonded at the paper's optimum (contact radius 1.6 mm, 29 061 bonds)
+with the same random velocities; all must give the same particle loads to the last bit,
+then each call is timed in turn (median of ``--repeat`` rounds, loads frozen by
+dt = 1e-12 s, one thread). Printed: the median per call of each and their ratios to
+``--before``; then the same for ``--selects`` and this checkout with
 ``bond_lifetime: contact`` cutoffs set (same loads while no bond separates).
 """
 
@@ -34,10 +37,12 @@ from plugcal.dem import bond as current  # noqa: E402
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--before", default="cedfde4")
+    ap.add_argument("--selects", default="e1d9058")
     ap.add_argument("--repeat", type=int, default=300)
     a = ap.parse_args(argv)
     numba.set_num_threads(1)
     old = engine_module_at(a.before, "bond")
+    sel = engine_module_at(a.selects, "bond")
     sim = bonded_block()
     n, nb = sim.n, sim._nb
     rng = np.random.default_rng(1)
@@ -59,12 +64,18 @@ def main(argv=None) -> int:
             return frc, trq
         return call
 
-    p_old = old.bond_parameters(7.3e6, 6.775e6, 1.813e-3, 2600.0, 2600.0)
-    p_new = current.bond_parameters(7.3e6, 6.775e6, 1.813e-3, 2600.0, 2600.0)
-    calls = {"before": runner(old, p_old), "now": runner(current, p_new),
-             "now, contact cutoffs": runner(current, p_new, (2 * 1.6e-3) ** 2)}
+    optimum = (7.3e6, 6.775e6, 1.813e-3, 2600.0, 2600.0)
+    p_old = old.bond_parameters(*optimum)
+    p_sel = sel.bond_parameters(*optimum)
+    p_new = current.bond_parameters(*optimum)
+    p_cut = current.bond_parameters(*optimum, separation_cutoff=True)
+    cut2 = (2 * 1.6e-3) ** 2
+    calls = {"before": runner(old, p_old), "selects": runner(sel, p_sel),
+             "now": runner(current, p_new),
+             "selects, contact cutoffs": runner(sel, p_sel, cut2),
+             "now, contact cutoffs": runner(current, p_cut, cut2)}
     ref = [x.copy() for x in calls["before"]()]
-    for name in ("now", "now, contact cutoffs"):
+    for name in list(calls)[1:]:
         got = calls[name]()
         assert all(np.array_equal(r, g) for r, g in zip(ref, got)), name
     times = {k: [] for k in calls}
@@ -75,8 +86,9 @@ def main(argv=None) -> int:
             times[name].append(time.perf_counter() - t0)
     med = {k: statistics.median(v) * 1e6 for k, v in times.items()}
     out = {"bonds": nb, "median_us": med,
-           "ratio_now_to_before": med["now"] / med["before"],
-           "ratio_cutoffs_to_before": med["now, contact cutoffs"] / med["before"]}
+           "ratio_to_before": {k: med[k] / med["before"] for k in med if k != "before"},
+           "ratio_now_to_selects": med["now"] / med["selects"],
+           "ratio_cutoffs_now_to_selects": med["now, contact cutoffs"] / med["selects, contact cutoffs"]}
     print(json.dumps(out, indent=2))
     return 0
 

@@ -100,7 +100,7 @@ def test_kernel_matches_the_one_bond_reference(mode, zeta, moments, cpv, cut):
     n, nb = len(rad), len(bi)
     # strengths low enough for the random motion below to break a part of the bonds
     p = bond_parameters(7.3e6, 6.775e6, 1.813e-3, 60.0, 60.0, mode, zeta,
-                        apply_moments=moments, contact_point_velocity=cpv)
+                        apply_moments=moments, contact_point_velocity=cpv, separation_cutoff=cut)
     d0 = np.linalg.norm(pos[bj] - pos[bi], axis=1)
     # a cutoff just above the formation distance of every other bond: the motion below
     # separates a part of those

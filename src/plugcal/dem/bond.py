@@ -32,7 +32,12 @@ Switches of the legacy EDEM API sample (``params``; defaults = the documented mo
 * ``P_MOMENTS`` 1: the bond moments M_n, M_t act on the particles; 0: they are computed
   (they enter the breakage test) but not applied, as in the legacy sample;
 * ``P_CONTACT_VELOCITY`` 1: the shear rate is the relative velocity at the contact
-  point (with the spin terms); 0: the relative velocity of the centres (legacy sample).
+  point (with the spin terms); 0: the relative velocity of the centres (legacy sample);
+* ``P_CUTOFF`` 1: the bonds carry separation cutoffs (row ``CUT2`` is read).
+
+The switches cost nothing on the documented model: :func:`update_bonds` runs it (with or
+without cutoffs) by loops compiled with the switches as constants, and every other
+combination by a loop that computes each switched term and selects (module notes below).
 
 Optional viscous bond damping (EDEM has none; default 0): a force/moment −2ζ√(m* K) v
 added to the *output* only, never to the stored elastic loads.
@@ -48,7 +53,12 @@ see ``settings``) bonds at a time.
    bound the indirectly indexed reads against the stores. The body is branch-free
    (breakage is a select) and the arrays are structure-of-arrays
    (``state[k, b]``, ``work[k, b]``): both are needed for the vectoriser. With
-   ``numba.set_num_threads(n)`` the pass runs on n threads.
+   ``numba.set_num_threads(n)`` the pass runs on n threads. The loop body is one inlined
+   helper, :func:`_update_bond`, which :func:`update_bonds` runs in one of three loops:
+   the documented model with its switches as literals (LLVM folds the switched-off
+   terms and the cutoff's load and compare away), the same with the cutoff, or every
+   switch read at run time (on the default model that loop took 1.15x the time of the
+   first, ``docs/benchmarks.md``).
 2. :func:`bond_forces` then adds the loads to the particles in one serial sweep (no
    write races; bonds sorted by *i*, so the reaction on *i* is summed in registers).
 
@@ -86,13 +96,13 @@ BOND_WORK_WIDTH = 10
 
 # layout of the bond parameter vector
 (P_KN, P_KT, P_KTW, P_KB, P_AREA, P_POLAR, P_RB, P_SIGC, P_TAUC, P_MODE,
- P_ZETA, P_MOMENTS, P_CONTACT_VELOCITY) = range(13)
-BOND_PARAM_WIDTH = 13
+ P_ZETA, P_MOMENTS, P_CONTACT_VELOCITY, P_CUTOFF) = range(14)
+BOND_PARAM_WIDTH = 14
 
 
 def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_normal_stress,
                     critical_tangential_stress, normal_stress_mode=0, damping_ratio=0.0,
-                    apply_moments=True, contact_point_velocity=True):
+                    apply_moments=True, contact_point_velocity=True, separation_cutoff=False):
     """Flatten bond inputs into the parameter vector the kernel reads.
 
     Parameters
@@ -111,6 +121,10 @@ def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_nor
         Whether the bond moments act on the particles (module notes).
     contact_point_velocity : bool
         Shear rate at the contact point (True) or from the centre velocities (False).
+    separation_cutoff : bool
+        Whether the bonds carry separation cutoffs (row ``CUT2`` of :func:`bond_arrays`).
+        With False and the documented model (the other switches at their defaults, no
+        damping) the kernel does not read that row, so a finite cutoff there is ignored.
 
     Returns
     -------
@@ -133,6 +147,7 @@ def bond_parameters(normal_stiffness, tangential_stiffness, radius, critical_nor
     p[P_ZETA] = damping_ratio
     p[P_MOMENTS] = 1.0 if apply_moments else 0.0
     p[P_CONTACT_VELOCITY] = 1.0 if contact_point_velocity else 0.0
+    p[P_CUTOFF] = 1.0 if separation_cutoff else 0.0
     return p
 
 
@@ -145,6 +160,171 @@ def bond_arrays(nbonds, cutoff2=None):
     state = np.zeros((BOND_STATE_WIDTH, nbonds))
     state[CUT2] = math.inf if cutoff2 is None else cutoff2
     return state, np.zeros((BOND_WORK_WIDTH, nbonds))
+
+
+@njit(inline="always", **JIT, cache=False)
+def _update_bond(b, bi, bj, state, alive, pos, vel, omg, rad, invm, invI, dt, work, consts,
+                 switches):
+    """The step of bond ``b`` (the body of :func:`update_bonds`' loops).
+
+    ``consts`` = (kn, kt, ktw, kb, area, polar, rb, sigc, tauc) from the parameter vector;
+    ``switches`` = (absolute, legacy, moments, cpv, cutoff, zeta): ``absolute`` 1.0 for
+    the absolute normal stress (0.0 signed), flags for the legacy-API breakage test, the
+    moments applied, the contact-point shear velocity and the separation cutoff (row
+    ``CUT2`` read), and the damping ratio. A loop that passes literal switches gets them
+    folded into its code (numba inlines this helper into the loop before LLVM compiles
+    it): the terms and selects of the switches that are off are not computed at all.
+    """
+    kn, kt, ktw, kb, area, polar, rb, sigc, tauc = consts
+    absolute, legacy, moments, cpv, cutoff, zeta = switches
+    i = bi[b]
+    j = bj[b]
+    ri = rad[i]
+    rj = rad[j]
+    dx = pos[j, 0] - pos[i, 0]
+    dy = pos[j, 1] - pos[i, 1]
+    dz = pos[j, 2] - pos[i, 2]
+    d = math.sqrt(dx * dx + dy * dy + dz * dz)
+    inv_d = 1.0 / d
+    nx = dx * inv_d
+    ny = dy * inv_d
+    nz = dz * inv_d
+    li = d * ri / (ri + rj)
+    lj = d - li
+    oix = omg[i, 0]
+    oiy = omg[i, 1]
+    oiz = omg[i, 2]
+    ojx = omg[j, 0]
+    ojy = omg[j, 1]
+    ojz = omg[j, 2]
+    dvx = vel[j, 0] - vel[i, 0]
+    dvy = vel[j, 1] - vel[i, 1]
+    dvz = vel[j, 2] - vel[i, 2]
+    # contact-point velocity of j relative to i: (vj - lj wj x n) - (vi + li wi x n),
+    # or the centres' relative velocity (legacy API sample); a select keeps it exact
+    cx = dvx - lj * (ojy * nz - ojz * ny) - li * (oiy * nz - oiz * ny)
+    cy = dvy - lj * (ojz * nx - ojx * nz) - li * (oiz * nx - oix * nz)
+    cz = dvz - lj * (ojx * ny - ojy * nx) - li * (oix * ny - oiy * nx)
+    vrx = cx if cpv else dvx
+    vry = cy if cpv else dvy
+    vrz = cz if cpv else dvz
+    vn = vrx * nx + vry * ny + vrz * nz
+    vtx = vrx - vn * nx
+    vty = vry - vn * ny
+    vtz = vrz - vn * nz
+    wrx = ojx - oix
+    wry = ojy - oiy
+    wrz = ojz - oiz
+    wn = wrx * nx + wry * ny + wrz * nz
+    wtx = wrx - wn * nx
+    wty = wry - wn * ny
+    wtz = wrz - wn * nz
+    # re-align the stored tangential loads with the new axis (projection onto the
+    # tangent plane, as LIGGGHTS-INL/PFM do; the magnitude lost is second order in the
+    # axis rotation per step), then increment
+    ftx = state[FTX, b]
+    fty = state[FTY, b]
+    ftz = state[FTZ, b]
+    s = ftx * nx + fty * ny + ftz * nz
+    ftx -= s * nx
+    fty -= s * ny
+    ftz -= s * nz
+    mtx = state[MTX, b]
+    mty = state[MTY, b]
+    mtz = state[MTZ, b]
+    s = mtx * nx + mty * ny + mtz * nz
+    mtx -= s * nx
+    mty -= s * ny
+    mtz -= s * nz
+    # Normal increment on the time-centred axis. Positions are at the step end and
+    # velocities at mid-step (velocity Verlet), so projecting v_j - v_i on the
+    # end-of-step axis n adds a spurious stretch rate ~ d Omega^2 dt / 2 whenever
+    # the bond axis rotates: a freely spinning pair drifted into tension while its
+    # length shrank (first-order error, tests/dem/test_dem_bonds.py::
+    # test_spinning_pair_keeps_length). With the mid-step axis
+    # r_mid = r - dt/2 (v_j - v_i), d(n+1)^2 - d(n)^2 = 2 dt (v_j - v_i).r_mid, so the
+    # increment vanishes exactly when the length does not change. The spin terms are
+    # perpendicular to the axis and do not enter the normal rate.
+    hx = dx - 0.5 * dt * dvx
+    hy = dy - 0.5 * dt * dvy
+    hz = dz - 0.5 * dt * dvz
+    hm = math.sqrt(hx * hx + hy * hy + hz * hz)
+    vn_mid = (dvx * hx + dvy * hy + dvz * hz) / hm
+    fn = state[FN, b] - kn * vn_mid * dt
+    ftx -= kt * vtx * dt
+    fty -= kt * vty * dt
+    ftz -= kt * vtz * dt
+    mn = state[MN, b] - ktw * wn * dt
+    mtx -= kb * wtx * dt
+    mty -= kb * wty * dt
+    mtz -= kb * wtz * dt
+    # breakage on the elastic loads, compared squared to avoid two square roots:
+    # sigma = sig_n + 2|Mt| R_B/J >= sigma_c  <=>  |Mt| >= (sigma_c - sig_n) J/(2 R_B)
+    # tau = |Ft|/A + |Mn| R_B/J >= tau_c      <=>  |Ft| >= (tau_c - |Mn| R_B/J) A
+    # (selects, not branches, so that the loop vectorises; a bond of a particle
+    # removed from the domain (radius 0) breaks with it. A NaN fails every
+    # comparison, so it is kept and reaches the positions, where the engine reports it.)
+    # legacy: sigma = -|Fn|/A + 2|Mt|R_B/J, broken if sigma >= sigma_c (the same test
+    # with sig_n = -|Fn|/A) or sigma <= -sigma_c <=> |Mt| <= (|Fn|/A - sigma_c) J/(2 R_B)
+    sig_n = (absolute * abs(fn) - (1.0 - absolute) * fn) / area
+    sig_n = -abs(fn) / area if legacy else sig_n
+    m_allow = (sigc - sig_n) * polar / (2.0 * rb)
+    m_low = (abs(fn) / area - sigc) * polar / (2.0 * rb)
+    f_allow = (tauc - abs(mn) * rb / polar) * area
+    mt2 = mtx * mtx + mty * mty + mtz * mtz
+    breaks = ((m_allow <= 0.0) | (mt2 >= m_allow * m_allow)
+              | (legacy & (m_low >= 0.0) & (mt2 <= m_low * m_low))
+              | (f_allow <= 0.0) | (ftx * ftx + fty * fty + ftz * ftz >= f_allow * f_allow)
+              | (ri * rj == 0.0) | (cutoff & (d * d > state[CUT2, b])))
+    was = 1.0 * alive[b]
+    keep = 0.0 if breaks else was
+    alive[b] = np.uint8(keep)
+    work[W_BROKE, b] = was - keep
+    on = keep > 0.0        # below, a broken bond's loads are selected to exact zeros
+    state[FN, b] = fn if on else 0.0
+    state[FTX, b] = ftx if on else 0.0
+    state[FTY, b] = fty if on else 0.0
+    state[FTZ, b] = ftz if on else 0.0
+    state[MN, b] = mn if on else 0.0
+    state[MTX, b] = mtx if on else 0.0
+    state[MTY, b] = mty if on else 0.0
+    state[MTZ, b] = mtz if on else 0.0
+    if zeta > 0.0:
+        # a bond between two fixed particles (1/m* = 0) moves nothing: no damping
+        sm = invm[i] + invm[j]
+        si = invI[i] + invI[j]
+        m_star = 1.0 / sm if sm > 0.0 else 0.0
+        i_star = 1.0 / si if si > 0.0 else 0.0
+        cn = 2.0 * zeta * math.sqrt(m_star * kn)
+        ct = 2.0 * zeta * math.sqrt(m_star * kt)
+        cw = 2.0 * zeta * math.sqrt(i_star * ktw)
+        cb = 2.0 * zeta * math.sqrt(i_star * kb)
+        fn -= cn * vn
+        ftx -= ct * vtx
+        fty -= ct * vty
+        ftz -= ct * vtz
+        mn -= cw * wn
+        mtx -= cb * wtx
+        mty -= cb * wty
+        mtz -= cb * wtz
+    # load on j (the reaction acts on i); moments plus the moment of the shear force
+    # about each centre: on j the contact point is at -lj n, on i at +li n; both give
+    # -l (n x Ft)
+    nfx = ny * ftz - nz * fty
+    nfy = nz * ftx - nx * ftz
+    nfz = nx * fty - ny * ftx
+    mx = mn * nx + mtx if moments else 0.0
+    my = mn * ny + mty if moments else 0.0
+    mz = mn * nz + mtz if moments else 0.0
+    work[W_FX, b] = fn * nx + ftx if on else 0.0
+    work[W_FY, b] = fn * ny + fty if on else 0.0
+    work[W_FZ, b] = fn * nz + ftz if on else 0.0
+    work[W_MJX, b] = mx - lj * nfx if on else 0.0
+    work[W_MJY, b] = my - lj * nfy if on else 0.0
+    work[W_MJZ, b] = mz - lj * nfz if on else 0.0
+    work[W_MIX, b] = -mx - li * nfx if on else 0.0
+    work[W_MIY, b] = -my - li * nfy if on else 0.0
+    work[W_MIZ, b] = -mz - li * nfz if on else 0.0
 
 
 @njit(parallel=True, cache=CACHE, **JIT)
@@ -176,169 +356,34 @@ def update_bonds(nbonds, bi, bj, state, alive, params, pos, vel, omg, rad, invm,
     work : (10, nbonds) float array
         Output, rows ``W_*``: zero loads for a bond that is (or just became) broken.
     """
-    kn = params[P_KN]
-    kt = params[P_KT]
-    ktw = params[P_KTW]
-    kb = params[P_KB]
-    area = params[P_AREA]
-    polar = params[P_POLAR]
-    rb = params[P_RB]
-    sigc = params[P_SIGC]
-    tauc = params[P_TAUC]
-    absolute = 1.0 if params[P_MODE] > 0.5 else 0.0
-    legacy = params[P_MODE] > 1.5
-    zeta = params[P_ZETA]
+    # Compile-time specialisation: the documented model without damping (``plain``) is run
+    # by a loop with its switches as literals, with or without the separation cutoff;
+    # every other combination by one loop that reads them (as selects, so that it still
+    # vectorises). The choice is one branch per call, inside compiled code; the three
+    # loops compute each bond by the same arithmetic, so that the results do not depend
+    # on which one runs (tests/dem/test_dem_bond_kernel.py: every combination against
+    # the one-bond reference).
+    consts = (params[P_KN], params[P_KT], params[P_KTW], params[P_KB], params[P_AREA],
+              params[P_POLAR], params[P_RB], params[P_SIGC], params[P_TAUC])
     moments = params[P_MOMENTS] > 0.5
     cpv = params[P_CONTACT_VELOCITY] > 0.5
-    for b in prange(nbonds):
-        i = bi[b]
-        j = bj[b]
-        ri = rad[i]
-        rj = rad[j]
-        dx = pos[j, 0] - pos[i, 0]
-        dy = pos[j, 1] - pos[i, 1]
-        dz = pos[j, 2] - pos[i, 2]
-        d = math.sqrt(dx * dx + dy * dy + dz * dz)
-        inv_d = 1.0 / d
-        nx = dx * inv_d
-        ny = dy * inv_d
-        nz = dz * inv_d
-        li = d * ri / (ri + rj)
-        lj = d - li
-        oix = omg[i, 0]
-        oiy = omg[i, 1]
-        oiz = omg[i, 2]
-        ojx = omg[j, 0]
-        ojy = omg[j, 1]
-        ojz = omg[j, 2]
-        dvx = vel[j, 0] - vel[i, 0]
-        dvy = vel[j, 1] - vel[i, 1]
-        dvz = vel[j, 2] - vel[i, 2]
-        # contact-point velocity of j relative to i: (vj - lj wj x n) - (vi + li wi x n),
-        # or the centres' relative velocity (legacy API sample); a select keeps it exact
-        cx = dvx - lj * (ojy * nz - ojz * ny) - li * (oiy * nz - oiz * ny)
-        cy = dvy - lj * (ojz * nx - ojx * nz) - li * (oiz * nx - oix * nz)
-        cz = dvz - lj * (ojx * ny - ojy * nx) - li * (oix * ny - oiy * nx)
-        vrx = cx if cpv else dvx
-        vry = cy if cpv else dvy
-        vrz = cz if cpv else dvz
-        vn = vrx * nx + vry * ny + vrz * nz
-        vtx = vrx - vn * nx
-        vty = vry - vn * ny
-        vtz = vrz - vn * nz
-        wrx = ojx - oix
-        wry = ojy - oiy
-        wrz = ojz - oiz
-        wn = wrx * nx + wry * ny + wrz * nz
-        wtx = wrx - wn * nx
-        wty = wry - wn * ny
-        wtz = wrz - wn * nz
-        # re-align the stored tangential loads with the new axis (projection onto the
-        # tangent plane, as LIGGGHTS-INL/PFM do; the magnitude lost is second order in the
-        # axis rotation per step), then increment
-        ftx = state[FTX, b]
-        fty = state[FTY, b]
-        ftz = state[FTZ, b]
-        s = ftx * nx + fty * ny + ftz * nz
-        ftx -= s * nx
-        fty -= s * ny
-        ftz -= s * nz
-        mtx = state[MTX, b]
-        mty = state[MTY, b]
-        mtz = state[MTZ, b]
-        s = mtx * nx + mty * ny + mtz * nz
-        mtx -= s * nx
-        mty -= s * ny
-        mtz -= s * nz
-        # Normal increment on the time-centred axis. Positions are at the step end and
-        # velocities at mid-step (velocity Verlet), so projecting v_j - v_i on the
-        # end-of-step axis n adds a spurious stretch rate ~ d Omega^2 dt / 2 whenever
-        # the bond axis rotates: a freely spinning pair drifted into tension while its
-        # length shrank (first-order error, tests/dem/test_dem_bonds.py::
-        # test_spinning_pair_keeps_length). With the mid-step axis
-        # r_mid = r - dt/2 (v_j - v_i), d(n+1)^2 - d(n)^2 = 2 dt (v_j - v_i).r_mid, so the
-        # increment vanishes exactly when the length does not change. The spin terms are
-        # perpendicular to the axis and do not enter the normal rate.
-        hx = dx - 0.5 * dt * dvx
-        hy = dy - 0.5 * dt * dvy
-        hz = dz - 0.5 * dt * dvz
-        hm = math.sqrt(hx * hx + hy * hy + hz * hz)
-        vn_mid = (dvx * hx + dvy * hy + dvz * hz) / hm
-        fn = state[FN, b] - kn * vn_mid * dt
-        ftx -= kt * vtx * dt
-        fty -= kt * vty * dt
-        ftz -= kt * vtz * dt
-        mn = state[MN, b] - ktw * wn * dt
-        mtx -= kb * wtx * dt
-        mty -= kb * wty * dt
-        mtz -= kb * wtz * dt
-        # breakage on the elastic loads, compared squared to avoid two square roots:
-        # sigma = sig_n + 2|Mt| R_B/J >= sigma_c  <=>  |Mt| >= (sigma_c - sig_n) J/(2 R_B)
-        # tau = |Ft|/A + |Mn| R_B/J >= tau_c      <=>  |Ft| >= (tau_c - |Mn| R_B/J) A
-        # (selects, not branches, so that the loop vectorises; a bond of a particle
-        # removed from the domain (radius 0) breaks with it. A NaN fails every
-        # comparison, so it is kept and reaches the positions, where the engine reports it.)
-        # legacy: sigma = -|Fn|/A + 2|Mt|R_B/J, broken if sigma >= sigma_c (the same test
-        # with sig_n = -|Fn|/A) or sigma <= -sigma_c <=> |Mt| <= (|Fn|/A - sigma_c) J/(2 R_B)
-        sig_n = (absolute * abs(fn) - (1.0 - absolute) * fn) / area
-        sig_n = -abs(fn) / area if legacy else sig_n
-        m_allow = (sigc - sig_n) * polar / (2.0 * rb)
-        m_low = (abs(fn) / area - sigc) * polar / (2.0 * rb)
-        f_allow = (tauc - abs(mn) * rb / polar) * area
-        mt2 = mtx * mtx + mty * mty + mtz * mtz
-        breaks = ((m_allow <= 0.0) | (mt2 >= m_allow * m_allow)
-                  | (legacy & (m_low >= 0.0) & (mt2 <= m_low * m_low))
-                  | (f_allow <= 0.0) | (ftx * ftx + fty * fty + ftz * ftz >= f_allow * f_allow)
-                  | (ri * rj == 0.0) | (d * d > state[CUT2, b]))
-        was = 1.0 * alive[b]
-        keep = 0.0 if breaks else was
-        alive[b] = np.uint8(keep)
-        work[W_BROKE, b] = was - keep
-        on = keep > 0.0        # below, a broken bond's loads are selected to exact zeros
-        state[FN, b] = fn if on else 0.0
-        state[FTX, b] = ftx if on else 0.0
-        state[FTY, b] = fty if on else 0.0
-        state[FTZ, b] = ftz if on else 0.0
-        state[MN, b] = mn if on else 0.0
-        state[MTX, b] = mtx if on else 0.0
-        state[MTY, b] = mty if on else 0.0
-        state[MTZ, b] = mtz if on else 0.0
-        if zeta > 0.0:
-            # a bond between two fixed particles (1/m* = 0) moves nothing: no damping
-            sm = invm[i] + invm[j]
-            si = invI[i] + invI[j]
-            m_star = 1.0 / sm if sm > 0.0 else 0.0
-            i_star = 1.0 / si if si > 0.0 else 0.0
-            cn = 2.0 * zeta * math.sqrt(m_star * kn)
-            ct = 2.0 * zeta * math.sqrt(m_star * kt)
-            cw = 2.0 * zeta * math.sqrt(i_star * ktw)
-            cb = 2.0 * zeta * math.sqrt(i_star * kb)
-            fn -= cn * vn
-            ftx -= ct * vtx
-            fty -= ct * vty
-            ftz -= ct * vtz
-            mn -= cw * wn
-            mtx -= cb * wtx
-            mty -= cb * wty
-            mtz -= cb * wtz
-        # load on j (the reaction acts on i); moments plus the moment of the shear force
-        # about each centre: on j the contact point is at -lj n, on i at +li n; both give
-        # -l (n x Ft)
-        nfx = ny * ftz - nz * fty
-        nfy = nz * ftx - nx * ftz
-        nfz = nx * fty - ny * ftx
-        mx = mn * nx + mtx if moments else 0.0
-        my = mn * ny + mty if moments else 0.0
-        mz = mn * nz + mtz if moments else 0.0
-        work[W_FX, b] = fn * nx + ftx if on else 0.0
-        work[W_FY, b] = fn * ny + fty if on else 0.0
-        work[W_FZ, b] = fn * nz + ftz if on else 0.0
-        work[W_MJX, b] = mx - lj * nfx if on else 0.0
-        work[W_MJY, b] = my - lj * nfy if on else 0.0
-        work[W_MJZ, b] = mz - lj * nfz if on else 0.0
-        work[W_MIX, b] = -mx - li * nfx if on else 0.0
-        work[W_MIY, b] = -my - li * nfy if on else 0.0
-        work[W_MIZ, b] = -mz - li * nfz if on else 0.0
+    zeta = params[P_ZETA]
+    plain = params[P_MODE] < 0.5 and moments and cpv and zeta == 0.0
+    if plain and params[P_CUTOFF] < 0.5:
+        for b in prange(nbonds):
+            _update_bond(b, bi, bj, state, alive, pos, vel, omg, rad, invm, invI, dt, work,
+                         consts, (0.0, False, True, True, False, 0.0))
+    elif plain:
+        for b in prange(nbonds):
+            _update_bond(b, bi, bj, state, alive, pos, vel, omg, rad, invm, invI, dt, work,
+                         consts, (0.0, False, True, True, True, 0.0))
+    else:
+        # every switch read at run time; the cutoff row too (+inf where a bond has none)
+        switches = (1.0 if params[P_MODE] > 0.5 else 0.0, params[P_MODE] > 1.5, moments, cpv,
+                    True, zeta)
+        for b in prange(nbonds):
+            _update_bond(b, bi, bj, state, alive, pos, vel, omg, rad, invm, invI, dt, work,
+                         consts, switches)
 
 
 @njit(inline="always", **JIT, cache=False)

@@ -414,7 +414,8 @@ class Simulation:
                                         b.critical_normal_stress, b.critical_tangential_stress,
                                         NORMAL_STRESS_MODES[b.normal_stress], b.damping_ratio,
                                         apply_moments=b.moments == "applied",
-                                        contact_point_velocity=b.shear_velocity == "contact_point")
+                                        contact_point_velocity=b.shear_velocity == "contact_point",
+                                        separation_cutoff=cut2 is not None)
         self.bonds_formed = self._nb
         self._bonds_pending = False
         return self._nb
