@@ -12,6 +12,7 @@ change of one design point reruns only that DEM job (Snakemake compares checksum
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -109,11 +110,41 @@ def paper_points_table(paper=None) -> pd.DataFrame:
     """The paper's 39 published EDEM points (:meth:`PaperTables.design_points`, SI) with
     ``point_run``: the DEM run of stage ``paper_points`` that computes each. Identical
     points (Table 7's five centre runs and Table 5's step 5) share one run: a DEM run on
-    one specimen is deterministic."""
-    if paper is None:
-        from .stats.paper import load_paper_tables
+    one specimen is deterministic.
 
-        paper = load_paper_tables()
+    Without ``paper``, the tables of :func:`plugcal.paper_data.default_paper_dir` are
+    parsed once per version of their files (:func:`_default_paper_points`): building the
+    DAG asks for every DEM job's point, and parsing the tables for each was most of it.
+    The caller gets its own copy.
+    """
+    if paper is None:
+        return _default_paper_points().copy()
+    return _points_table(paper)
+
+
+def _default_paper_points() -> pd.DataFrame:
+    """:func:`paper_points_table` of the default paper tables, cached on the directory and
+    every table file's name, size and modification time (ns): an edited table is read
+    again at the next call, so the points (and the DEM jobs' params, which Snakemake
+    compares to decide a rerun) always follow the files."""
+    from .paper_data import default_paper_dir
+
+    d = default_paper_dir()
+    files = tuple((p.name, st.st_size, st.st_mtime_ns)
+                  for p in sorted(d.iterdir()) if p.suffix in (".csv", ".yaml")
+                  for st in (p.stat(),))
+    return _paper_points_of(str(d), files)
+
+
+@lru_cache(maxsize=4)
+def _paper_points_of(paper_dir: str, files: tuple) -> pd.DataFrame:
+    """The points of the tables in ``paper_dir`` (``files``: only the cache key)."""
+    from .stats.paper import load_paper_tables
+
+    return _points_table(load_paper_tables(paper_dir))
+
+
+def _points_table(paper) -> pd.DataFrame:
     pts = paper.design_points()
     key = pts[["X1", "X2", "X3", "X4", "X5", "X6"]].apply(tuple, axis=1)
     first = {k: n for n, k in enumerate(dict.fromkeys(key), start=1)}

@@ -41,6 +41,31 @@ def test_the_39_points_as_the_paper_prints_them(cfg):
         "critical_tangential_stress": 2600.0, "bond_radius": 1.1e-3}
 
 
+def test_the_points_are_parsed_once_per_version_of_the_tables(tmp_path, monkeypatch):
+    """Building the DAG asks for the points once per DEM job: the tables are parsed once,
+    each caller gets its own copy, and an edited table is read again (its points are the
+    DEM jobs' params, so a stale cache would hide a change from Snakemake's rerun test)."""
+    import shutil
+
+    from plugcal import paper_data
+
+    paper = tmp_path / "paper"
+    shutil.copytree(paper_data.default_paper_dir(), paper)
+    monkeypatch.setattr(paper_data, "default_paper_dir", lambda: paper)
+    pipeline._paper_points_of.cache_clear()
+    first = pipeline.paper_points_table()
+    first.loc[:, "paper_n"] = 0.0                    # a caller's edit stays its own
+    again = pipeline.paper_points_table()
+    assert pipeline._paper_points_of.cache_info().misses == 1
+    assert (again["paper_n"] > 0).all()
+    t7 = paper / "table7_bbd_runs.csv"
+    t7.write_text(t7.read_text().replace("16,-1,0,-1,3.72", "16,-1,0,-1,3.725"))
+    edited = pipeline.paper_points_table()
+    assert pipeline._paper_points_of.cache_info().misses == 2
+    assert edited[edited["table"] == 7].set_index("run").loc[16, "paper_n"] == 3.725
+    pipeline._paper_points_of.cache_clear()
+
+
 def test_our_anova_of_the_papers_own_table3_responses_is_its_table4():
     """Fed the paper's own Table 3 forces, the summary's screening ANOVA gives Table 4's
     P-values (Minitab, as printed) and its significant factors X2, X3, X6."""
