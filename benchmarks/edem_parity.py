@@ -25,6 +25,7 @@ import argparse
 import hashlib
 import json
 import math
+import multiprocessing
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -96,6 +97,34 @@ def _cache_path(point, switches) -> Path:
     return ROOT / "results" / "parity" / "cache" / (hashlib.sha256(key.encode()).hexdigest()[:16] + ".json")
 
 
+#: what every point of a worker process shares, loaded once by :func:`_init_worker`: the
+#: config (its ``puncture`` section is the base the switches overlay), the base specimen
+#: and the materials (the switches change only the puncture protocol, so one block and one
+#: set of materials serve every setting; the runs copy what they change)
+_WORKER: dict = {}
+
+
+def _init_worker():
+    """Process-pool initializer: read the config, the block and the materials once."""
+    from plugcal.specimen.setup import materials_from_config
+
+    cfg = _config()
+    _WORKER.update(cfg=cfg, block=_block(cfg), materials=materials_from_config(cfg))
+
+
+def _pool(jobs: int) -> ProcessPoolExecutor:
+    """Worker processes for :func:`_run_point`, each initialised by :func:`_init_worker`.
+
+    The base specimen is made here first, if missing, so that two workers do not both
+    generate it (they would write the same file). Making it runs numba's parallel
+    kernels in this process, and GNU OpenMP aborts a process forked after that: the
+    workers are spawned.
+    """
+    _block(_config())
+    return ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_init_worker)
+
+
 def _run_point(args):
     """One puncture (in a worker process): returns the paper_points row (cached)."""
     point, switches = args
@@ -104,16 +133,17 @@ def _run_point(args):
         return json.loads(cache.read_text())
     from plugcal.errors import PlugcalError
     from plugcal.specimen.puncture import BondParams, run_puncture
-    from plugcal.specimen.setup import materials_from_config, puncture_spec_from_config
+    from plugcal.specimen.setup import puncture_spec_from_config
 
-    cfg = _config()
-    cfg["puncture"] = {**cfg["puncture"], **switches}
+    if not _WORKER:                  # called outside a pool made by _pool
+        _init_worker()
+    cfg = {**_WORKER["cfg"], "puncture": {**_WORKER["cfg"]["puncture"], **switches}}
     spec = puncture_spec_from_config(cfg)
-    block = _block(cfg)
+    block = _WORKER["block"]
     params = BondParams(**{KEYS[f]: point[f] for f in KEYS})
     t0 = time.perf_counter()
     try:
-        res = run_puncture(block, params, spec, *materials_from_config(cfg))["result"]
+        res = run_puncture(block, params, spec, *_WORKER["materials"])["result"]
     except PlugcalError as exc:
         # a setting under which the block does not hold is a result too: record it
         row = {**point, "ours_n": math.nan, "error": str(exc), "bonds_formed": 0,
@@ -162,7 +192,7 @@ def run_setting(name: str, tables: list[int], jobs: int) -> tuple[pd.DataFrame, 
     factors = list(KEYS)
     # identical points (Table 7's centre runs) are one deterministic run
     unique = pts.drop_duplicates(subset=factors)[factors].to_dict("records")
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
+    with _pool(jobs) as pool:
         rows = list(pool.map(_run_point, [(p, switches) for p in unique]))
     by_point = {tuple(r[f] for f in factors): r for r in rows}
     out = pts.copy()
@@ -243,7 +273,7 @@ def main(argv=None) -> int:
             print(f"edem_parity: unknown setting {name!r}; one of {', '.join(SETTINGS)}", file=sys.stderr)
             return 2
     if a.optimum:
-        with ProcessPoolExecutor(max_workers=a.jobs) as pool:
+        with _pool(a.jobs) as pool:
             for out in pool.map(run_optimum, a.settings.split(",")):
                 print(json.dumps(out), flush=True)
         return 0
