@@ -28,6 +28,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from paper_block import bonded_block, engine_module_at, median_us  # noqa: E402
 
 from plugcal.dem import bond as vectorised  # noqa: E402
+from plugcal.dem.bond import BOND_LOAD_ROWS  # noqa: E402
 from plugcal.dem.settings import JIT  # noqa: E402
 
 SCALAR_COMMIT = "755488c"
@@ -67,7 +68,7 @@ def main(argv=None):
 
     print(f"{s.n} particles, {nb} bonds; after 200 steps of random motion: broken {broken_s} (scalar) "
           f"vs {broken_v} (vectorised), flags equal {bool((in_s == in_v).all())}, max rel. difference "
-          f"stored loads {rel(st_s, st_v.T):.1e}, forces {rel(frc_s, frc_v):.1e}, torques {rel(trq_s, trq_v):.1e}")
+          f"stored loads {rel(st_s, st_v[:BOND_LOAD_ROWS].T):.1e}, forces {rel(frc_s, frc_v):.1e}, torques {rel(trq_s, trq_v):.1e}")
 
     st_s, in_s = np.zeros((nb, 8)), np.ones(nb, np.bool_)
     (st_v, work), in_v = vectorised.bond_arrays(nb), np.ones(nb, np.bool_)
