@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from plugcal.dem import BondModel, Simulation
-from plugcal.dem.bond import (P_AREA, P_CONTACT_VELOCITY, P_KB, P_KN, P_KT, P_KTW, P_MODE,
-                              P_MOMENTS, P_POLAR, P_RB, P_SIGC, P_TAUC, P_ZETA, bond_arrays,
-                              bond_forces, bond_parameters, compact_bonds)
+from plugcal.dem.bond import (BOND_LOAD_ROWS, CUT2, P_AREA, P_CONTACT_VELOCITY, P_KB, P_KN,
+                              P_KT, P_KTW, P_MODE, P_MOMENTS, P_POLAR, P_RB, P_SIGC, P_TAUC,
+                              P_ZETA, bond_arrays, bond_forces, bond_parameters, compact_bonds)
 from plugcal.dem.model import Options
 from plugcal.errors import PlugcalError
 
@@ -197,8 +197,12 @@ def test_compaction_moves_broken_bonds_out_without_changing_the_loads():
     np.testing.assert_allclose(f_kept, f_all, rtol=0, atol=1e-13 * np.abs(f_all).max())
     np.testing.assert_allclose(t_kept, t_all, rtol=0, atol=1e-13 * np.abs(t_all).max())
     np.testing.assert_array_equal(cf[:kept], intact[bid[:kept]])
-    np.testing.assert_allclose(cs[:, :kept], state[:, bid[:kept]], rtol=0,
-                               atol=1e-13 * np.abs(state).max())
+    # the loads to round-off; the cutoff row (+inf, no cutoffs here) exactly: it would make
+    # a tolerance scaled by the whole state infinite
+    loads = slice(0, BOND_LOAD_ROWS)
+    np.testing.assert_allclose(cs[loads, :kept], state[loads, bid[:kept]], rtol=0,
+                               atol=1e-13 * np.abs(state[loads]).max())
+    np.testing.assert_array_equal(cs[CUT2, :kept], state[CUT2, bid[:kept]])
 
 
 def test_simulation_sweeps_only_intact_bonds_and_reports_all():
