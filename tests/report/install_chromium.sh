@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install Debian's chromium and chromium-driver when they are missing (as root), for the
 # headless-browser test of the calibration report (tests/report/test_report_in_browser.py).
-# The test's session fixture runs this, as tests/test_slurm_cluster.py runs
+# The test's session fixture runs this, as tests/workflow/test_slurm_cluster.py runs
 # tests/slurm/start_local_slurm.sh for slurm-wlm and munge: `make test` installs what is missing.
 # Exit 0 when both are present afterwards; 2 = not root and missing; 3 = apt failed.
 set -euo pipefail

@@ -12,7 +12,10 @@
   engine sources (``cache_dir()``, under ``$PLUGCAL_NUMBA_CACHE`` or
   ``~/.cache/plugcal/numba``); the workflow warms it once first (rule ``compile_kernels``,
   :func:`plugcal.specimen.warmup.warm_up`) so that parallel jobs never write the same
-  cache file concurrently.
+  cache file concurrently. Inside that directory the kernels of plugcal's own modules are
+  filed by their path inside the package, not by the absolute path numba uses
+  (:func:`_file_kernels_by_package_path`): every copy of the tree (a worktree, a clone, the
+  tests' copies of the workflow) then finds the kernels another copy compiled.
 * Vector width – on a CPU with AVX-512, LLVM's default tuning ("prefer-256-bit") keeps
   the vectorised loops at four doubles per instruction; the bond update pass is bound by
   its instruction count, not by memory, and runs 1.4–1.5× faster with eight
@@ -117,5 +120,44 @@ def _configure_vector_width() -> None:
     cfg.CPU_FEATURES = features.flatten() + ",-prefer-256-bit"
 
 
+def _file_kernels_by_package_path() -> None:
+    """File cached kernels of plugcal's modules by package-relative path (module notes).
+
+    numba's locator for a user cache directory names each source file's entry by the SHA-1
+    of its absolute directory, so two copies of the same sources compile everything twice.
+    The directory is already keyed by the content of the engine sources (:func:`cache_dir`)
+    and numba checks each file's own stamp (its content hash from numba 0.61, its mtime and
+    size before) before it loads an entry, so the absolute path adds only cold compiles. The
+    locator below differs from numba's only in that name; it is put first in numba's list of
+    locators (the extension point its caching module reads) and declines files outside this
+    package. Should numba's internals move, the default locator stays in charge.
+    """
+    try:
+        from numba.core import caching
+
+        base = getattr(caching, "UserProvidedCacheLocator", None) or caching._UserProvidedCacheLocator
+        impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+        locators = impl._locator_classes
+    except (ImportError, AttributeError):  # pragma: no cover - numba internals moved
+        return
+    package = Path(__file__).resolve().parents[1]
+
+    class PackagePathLocator(base):
+        @classmethod
+        def get_suitable_cache_subpath(cls, py_file):
+            inside = Path(py_file).resolve().parent.relative_to(package)
+            return "_".join(("plugcal",) + inside.parts)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if not Path(py_file).resolve().is_relative_to(package):
+                return None
+            return super().from_function(py_func, py_file)
+
+    if not any(c.__name__ == PackagePathLocator.__name__ for c in locators):
+        locators.insert(0, PackagePathLocator)
+
+
 _configure_numba_cache()
+_file_kernels_by_package_path()
 _configure_vector_width()

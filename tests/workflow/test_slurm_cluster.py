@@ -4,11 +4,12 @@ The session fixture starts the cluster with tests/slurm/start_local_slurm.sh (in
 slurm-wlm and munge with apt on first use). That needs root: as another user the tests are
 skipped; as root (CI) a cluster that does not come up is a test failure, not a skip.
 
-    .venv/bin/pytest -m slurm -v tests/test_slurm_cluster.py
+    .venv/bin/pytest -m slurm -v tests/workflow/test_slurm_cluster.py
 
 Timings on the 2-core CI machine (docs/slurm.md): cluster install + start 5-12 s (0.4 s
 when installed); toy test ~95 s including cluster start and stop; the real-workflow test
-on config/quick.yaml ~11 min (marked slow).
+on config/quick.yaml, its first two stages under SLURM against the session's local run
+(tests/workflow/conftest.py), a few minutes (marked slow).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 SLURM_TESTS = REPO / "tests" / "slurm"
 TOY_SNAKEFILE = SLURM_TESTS / "toy" / "Snakefile"
 SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
@@ -50,6 +51,7 @@ QUICK_RTOL = 1e-9
 # under src/plugcal/ as inputs of the DEM jobs, so src/ is copied too.
 QUICK_COPY = ["Snakefile", "workflow", "config", "src"]
 QUICK_RESULTS_GLOB = "results/**/*.csv"
+QUICK_TARGET = "ascent"  # the Snakefile's target rule of the first two stages
 # Columns that measure the run rather than the physics (wall-clock seconds): not compared.
 QUICK_IGNORE_COLUMNS = re.compile(r"(^|_)wall(_s|_seconds)?$")
 
@@ -251,59 +253,49 @@ def test_toy_workflow_under_slurm(local_slurm, tmp_path):
 
 
 @pytest.mark.slow
-def test_quick_workflow_under_slurm(local_slurm, tmp_path):
-    """The real workflow on config/quick.yaml: SLURM profile vs. local run, CSVs equal.
+def test_quick_workflow_under_slurm(local_slurm, finished, tmp_path):
+    """The real workflow on config/quick.yaml under the SLURM profile: its first two stages
+    (target ``ascent``: the base specimen, the kernels, the 16 screening and the ascent runs,
+    their collects and analyses) give the same tables as the session's local run of the
+    whole workflow (``finished``, tests/workflow/conftest.py).
 
-    Takes ~2 min locally plus a few minutes under SLURM on 2 cores: the bookkeeping rules
-    are localrules, so only the specimens and the grouped DEM runs go through sbatch.
+    Two DEM stages are what the profile's per-stage groups and the cross-stage dependency
+    need; the later stages run the same rules (generate_block, dem_puncture,
+    collect_responses) on other points, so running them under SLURM too would add minutes
+    and no rule.
     """
-    # Both copies are taken before either run, so that edits to the checkout during the
-    # ~10 minutes of this test cannot make the two runs differ.
-    works = {mode: tmp_path / mode for mode in ("local", "slurm")}
-    for work in works.values():
-        work.mkdir()
-        for name in QUICK_COPY:
-            src = REPO / name
-            if src.is_dir():
-                shutil.copytree(
-                    src, work / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info")
-                )
-            else:
-                shutil.copy2(src, work / name)
-    # The job scripts import plugcal from the venv, an editable install of the checkout:
-    # point them at the copy instead. One numba cache for both runs, outside ~/.cache.
-    numba_cache = tmp_path / "numba"
-
-    runs = {}
-    for mode, profile, extra in (
-        ("local", "workflow/profiles/default", []),
+    # The copy is of the local run's own tree (its code and config, not its results), so
+    # that edits to the checkout during the session cannot make the two runs differ.
+    work = tmp_path / "slurm"
+    work.mkdir()
+    for name in QUICK_COPY:
+        src = finished / name
+        if src.is_dir():
+            shutil.copytree(src, work / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        else:
+            shutil.copy2(src, work / name)
+    args = [
+        QUICK_TARGET,  # first: --group-components takes every word after it
+        "--workflow-profile", "workflow/profiles/slurm",
+        "--configfile", QUICK_CONFIG,
+        "--cores", QUICK_CORES,
+        "--directory", str(work),
         # one sbatch per stage instead of one per 8 runs: fewer status-poll waits
-        ("slurm", "workflow/profiles/slurm", FAST_STATUS + ["--group-components", "dem_{stage}=20"]),
-    ):
-        work = works[mode]
-        args = [
-            "--workflow-profile",
-            profile,
-            "--configfile",
-            QUICK_CONFIG,
-            "--cores",
-            QUICK_CORES,
-            "--directory",
-            str(work),
-        ] + extra
-        env = {
-            "PYTHONPATH": os.pathsep.join(
-                [str(work / "src")] + ([os.environ["PYTHONPATH"]] if "PYTHONPATH" in os.environ else [])
-            ),
-            "PLUGCAL_NUMBA_CACHE": str(numba_cache),
-        }
-        runs[mode] = run_snakemake(args, cwd=work, timeout=QUICK_TIMEOUT, extra_env=env)
+        *FAST_STATUS, "--group-components", "dem_{stage}=20",
+    ]
+    # The job scripts import plugcal from the venv, an editable install of the checkout:
+    # point them at the copy instead. The numba cache is the session's (kernels are filed by
+    # their path inside the package, so the copy finds those the local run compiled).
+    env = {
+        "PYTHONPATH": os.pathsep.join(
+            [str(work / "src")] + ([os.environ["PYTHONPATH"]] if "PYTHONPATH" in os.environ else [])
+        ),
+    }
+    proc = run_snakemake(args, cwd=work, timeout=QUICK_TIMEOUT, extra_env=env)
 
-    local_dir, slurm_dir = works["local"], works["slurm"]
-    assert submissions(runs["slurm"].stderr), "no sbatch submission in the SLURM run"
-    local_csvs = sorted(p.relative_to(local_dir) for p in local_dir.glob(QUICK_RESULTS_GLOB))
-    slurm_csvs = sorted(p.relative_to(slurm_dir) for p in slurm_dir.glob(QUICK_RESULTS_GLOB))
-    assert local_csvs, f"no {QUICK_RESULTS_GLOB} in the local run"
-    assert slurm_csvs == local_csvs
-    for rel in local_csvs:
-        assert_csv_close(slurm_dir / rel, local_dir / rel, QUICK_RTOL, QUICK_IGNORE_COLUMNS)
+    assert submissions(proc.stderr), "no sbatch submission in the SLURM run"
+    slurm_csvs = sorted(p.relative_to(work) for p in work.glob(QUICK_RESULTS_GLOB))
+    stages = {rel.parts[1] for rel in slurm_csvs}
+    assert {"screening", "ascent"} <= stages and not stages & {"bbd", "optimum", "verify"}, stages
+    for rel in slurm_csvs:
+        assert_csv_close(work / rel, finished / rel, QUICK_RTOL, QUICK_IGNORE_COLUMNS)
