@@ -253,17 +253,51 @@ def study_table(tables="35") -> str:
     return "\n".join([head] + rows)
 
 
+def exponents_table(tables="35") -> str:
+    """Table 3 read as a power law, ln F = c + sum_k a_k ln X_k, fitted to the paper's EDEM
+    forces and to each setting's (markdown), with R^2 of each fit.
+
+    The exponents say how each factor scales the peak; EDEM's own R^2 bounds the Pearson r
+    on log force that any model without EDEM's interactions and scatter can reach on
+    Table 3 (r = sqrt(R^2) for the fit itself).
+    """
+    names = [f"X{i}" for i in range(1, 7)]
+
+    def fit(df, col):
+        t3 = df[df["table"] == 3]
+        A = np.column_stack([np.ones(len(t3))] + [np.log(t3[n].to_numpy(float)) for n in names])
+        y = np.log(t3[col].to_numpy(float))
+        coef = np.linalg.lstsq(A, y, rcond=None)[0]
+        r2 = 1.0 - np.sum((y - A @ coef) ** 2) / np.sum((y - y.mean()) ** 2)
+        return coef[1:], r2
+
+    head = ("| forces | " + " | ".join(names) + " | R² |\n|---|" + "---|" * (len(names) + 1))
+    rows, paper_done = [], False
+    for path in sorted(OUT.glob(f"*_t{tables}.csv")):
+        df = pd.read_csv(path)
+        if not paper_done:
+            a, r2 = fit(df, "paper_n")
+            rows.append("| the paper's EDEM | " + " | ".join(f"{v:.2f}" for v in a) + f" | {r2:.3f} |")
+            paper_done = True
+        a, r2 = fit(df, "ours_n")
+        rows.append(f"| {path.stem.rsplit('_t', 1)[0]} | " + " | ".join(f"{v:.2f}" for v in a) + f" | {r2:.3f} |")
+    return "\n".join([head] + rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--settings", help="comma-separated names: " + ", ".join(SETTINGS))
     ap.add_argument("--tables", default="3,5")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--table", action="store_true", help="print the study table of --tables and exit")
+    ap.add_argument("--exponents", action="store_true",
+                    help="print Table 3 read as a power law (EDEM and each setting) and exit")
     ap.add_argument("--optimum", action="store_true",
                     help="run only the paper's calibrated set under each setting")
     a = ap.parse_args(argv)
-    if a.table:
-        print(study_table(a.tables.replace(",", "")))
+    if a.table or a.exponents:
+        tag = a.tables.replace(",", "")
+        print(study_table(tag) if a.table else exponents_table(tag))
         return 0
     if not a.settings:
         ap.error("--settings is required")
