@@ -1,15 +1,15 @@
-"""End-to-end tests of the SLURM profile on a real single-node SLURM cluster on localhost.
+"""End-to-end test of the SLURM profile on a real single-node SLURM cluster on localhost.
 
 The session fixture starts the cluster with tests/slurm/start_local_slurm.sh (installing
-slurm-wlm and munge with apt on first use). That needs root: as another user the tests are
+slurm-wlm and munge with apt on first use). That needs root: as another user the test is
 skipped; as root (CI) a cluster that does not come up is a test failure, not a skip.
 
     .venv/bin/pytest -m slurm -v tests/workflow/test_slurm_cluster.py
 
-Timings on the 2-core CI machine (docs/slurm.md): cluster install + start 5-12 s (0.4 s
-when installed); toy test ~95 s including cluster start and stop; the real-workflow test
-on config/quick.yaml, its first two stages under SLURM against the session's local run
-(tests/workflow/conftest.py), a few minutes (marked slow).
+The test runs the first two stages of the quick workflow (config/quick.yaml) under the
+SLURM profile and compares them with the session's local run of the whole workflow
+(tests/workflow/conftest.py); timings in docs/slurm.md (cluster start 0.4 s when
+installed, the SLURM part about 5 minutes on 2 cores).
 """
 
 from __future__ import annotations
@@ -24,13 +24,9 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 SLURM_TESTS = REPO / "tests" / "slurm"
-TOY_SNAKEFILE = SLURM_TESTS / "toy" / "Snakefile"
-SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
-DEFAULT_PROFILE = REPO / "workflow" / "profiles" / "default"
 
 # The jobs run `<this interpreter> -m snakemake`, so use the same one here (the venv's).
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -39,8 +35,6 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 # (the plugin adds 10 s per check without news, so this mostly saves the first wait).
 FAST_STATUS = ["--slurm-init-seconds-before-status-checks", "2"]
 
-TOY_RUNS = {"screening": 6, "ascent": 3}  # design points per stage of the toy workflow
-TOY_TIMEOUT = 300  # seconds, per snakemake call (a healthy run takes ~70 s)
 
 # --- parameters of the real-workflow test (test_quick_workflow_under_slurm) -------------
 QUICK_CONFIG = "config/quick.yaml"
@@ -134,20 +128,17 @@ def cancel_leftover_jobs() -> None:
         subprocess.run(["scancel", *ids], capture_output=True)
 
 
-def slurm_states(job_ids: set[str]) -> dict[str, str]:
-    """State of each job as slurmctld reports it (finished jobs stay for MinJobAge)."""
+def slurm_jobs() -> dict[str, tuple[str, str]]:
+    """Every job slurmctld still lists (finished ones stay for MinJobAge): its own job id
+    (an array task's ``SLURM_JOB_ID``) -> (the id it was submitted as: the array's for a
+    task, its own otherwise; its state)."""
     out = subprocess.run(
-        ["squeue", "-h", "--states=all", "-o", "%i|%T", "-j", ",".join(sorted(job_ids))],
+        ["squeue", "-h", "--states=all", "-o", "%A|%F|%T"],
         capture_output=True,
         text=True,
         check=True,
     ).stdout
-    return dict(line.split("|", 1) for line in out.split())
-
-
-def read_tsv(path: Path) -> list[dict[str, str]]:
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh, delimiter="\t"))
+    return {own: (submitted, state) for own, submitted, state in (line.split("|") for line in out.split())}
 
 
 def read_csv_rows(path: Path) -> list[list[str]]:
@@ -182,85 +173,26 @@ def assert_csv_close(a: Path, b: Path, rtol: float, ignore: re.Pattern | None = 
             )
 
 
-def submissions(snakemake_stderr: str) -> list[str]:
-    """SLURM job ids of the sbatch submissions the plugin logged."""
-    return re.findall(r"has been submitted with SLURM jobid (\d+)", snakemake_stderr)
-
-
-def profile_group_size(group: str) -> int:
-    prof = yaml.safe_load((SLURM_PROFILE / "profile.yaml").read_text())
-    return int(prof["group-components"][group])
+def submissions(snakemake_stderr: str) -> tuple[list[str], dict[str, int]]:
+    """The sbatch submissions the plugin logged: the ids of the single jobs, and per job
+    array its id and the number of Snakemake jobs in it."""
+    single = re.findall(r"has been submitted with SLURM jobid (\d+)", snakemake_stderr)
+    arrays = {job_id: len(members.split(",")) for members, job_id in re.findall(
+        r"Submitted array job with Snakemake IDs ([\d,]+) and SLURM job ID (\d+)", snakemake_stderr)}
+    return single, arrays
 
 
 # --- tests ------------------------------------------------------------------------------
-def test_toy_workflow_under_slurm(local_slurm, tmp_path):
-    """Toy two-stage DEM sweep through the SLURM profile: real sbatch jobs, grouped per
-    stage, and the same results as a local run."""
-    local_dir, slurm_dir = tmp_path / "local", tmp_path / "slurm"
-    local_dir.mkdir()
-    slurm_dir.mkdir()
-    common = ["-s", str(TOY_SNAKEFILE), "--cores", "2", "--config"]
-    common += [f"n_{stage}={n}" for stage, n in TOY_RUNS.items()]
-
-    run_snakemake(
-        common + ["--workflow-profile", str(DEFAULT_PROFILE), "--directory", str(local_dir)],
-        cwd=local_dir,
-        timeout=TOY_TIMEOUT,
-    )
-    proc = run_snakemake(
-        common
-        + ["--workflow-profile", str(SLURM_PROFILE), "--directory", str(slurm_dir)]
-        + FAST_STATUS,
-        cwd=slurm_dir,
-        timeout=TOY_TIMEOUT,
-    )
-
-    group_size = profile_group_size("dem_{stage}")
-    dem_ids, collect_ids = set(), set()
-    for stage, n_runs in TOY_RUNS.items():
-        res = Path("results") / stage
-        # Same results as the local run (bit for bit: same code, same inputs).
-        assert_csv_close(slurm_dir / res / "responses.csv", local_dir / res / "responses.csv", 0.0)
-
-        # The local run really was local ...
-        local_exec = read_tsv(local_dir / res / "execution.tsv")
-        assert {r["slurm_job_id"] for r in local_exec} == {"local"}
-        # ... and the SLURM run really went through sbatch.
-        slurm_exec = read_tsv(slurm_dir / res / "execution.tsv")
-        assert len(slurm_exec) == n_runs + 1
-        assert all(r["slurm_job_id"].isdigit() for r in slurm_exec), slurm_exec
-
-        # Grouping: a stage's DEM runs share sbatch jobs, group_size runs per job.
-        stage_dem = {r["slurm_job_id"] for r in slurm_exec if r["job"].startswith("dem_puncture/")}
-        assert len(stage_dem) == math.ceil(n_runs / group_size) < n_runs or n_runs == 1, stage_dem
-        assert not stage_dem & dem_ids, "a DEM group spans two stages"
-        dem_ids |= stage_dem
-        collect_ids |= {r["slurm_job_id"] for r in slurm_exec if r["job"] == "collect_responses"}
-
-        # `design` is a localrule: it ran in the main snakemake process, not in SLURM.
-        design_log = (slurm_dir / "logs" / "design" / f"{stage}.log").read_text()
-        assert "slurm_job_id=local" in design_log, design_log
-
-    # Every sbatch submission is accounted for: DEM groups + one collect per stage.
-    submitted = submissions(proc.stderr)
-    all_ids = dem_ids | collect_ids
-    assert sorted(submitted) == sorted(all_ids), (submitted, all_ids)
-    assert len(dem_ids) < sum(TOY_RUNS.values())
-
-    # ... and slurmctld itself ran them to completion.
-    states = slurm_states(all_ids)
-    assert states == {i: "COMPLETED" for i in all_ids}, states
-
-
 @pytest.mark.slow
 def test_quick_workflow_under_slurm(local_slurm, finished, tmp_path):
     """The real workflow on config/quick.yaml under the SLURM profile: its first two stages
-    (target ``ascent``: the base specimen, the kernels, the 16 screening and the ascent runs,
-    their collects and analyses) give the same tables as the session's local run of the
-    whole workflow (``finished``, tests/workflow/conftest.py).
+    (target ``ascent``: the base specimen, the kernels, the 16 screening and the 4 ascent
+    runs, their collects and analyses) go through sbatch as the profile says and give the
+    same tables as the session's local run of the whole workflow (``finished``,
+    tests/workflow/conftest.py).
 
-    Two DEM stages are what the profile's per-stage groups and the cross-stage dependency
-    need; the later stages run the same rules (generate_block, dem_puncture,
+    Two DEM stages are what the per-stage job arrays and the dependency of one stage's runs
+    on the other's need; the later stages run the same rules (generate_block, dem_puncture,
     collect_responses) on other points, so running them under SLURM too would add minutes
     and no rule.
     """
@@ -275,13 +207,12 @@ def test_quick_workflow_under_slurm(local_slurm, finished, tmp_path):
         else:
             shutil.copy2(src, work / name)
     args = [
-        QUICK_TARGET,  # first: --group-components takes every word after it
+        QUICK_TARGET,
         "--workflow-profile", "workflow/profiles/slurm",
         "--configfile", QUICK_CONFIG,
         "--cores", QUICK_CORES,
         "--directory", str(work),
-        # one sbatch per stage instead of one per 8 runs: fewer status-poll waits
-        *FAST_STATUS, "--group-components", "dem_{stage}=20",
+        *FAST_STATUS,
     ]
     # The job scripts import plugcal from the venv, an editable install of the checkout:
     # point them at the copy instead. The numba cache is the session's (kernels are filed by
@@ -293,7 +224,20 @@ def test_quick_workflow_under_slurm(local_slurm, finished, tmp_path):
     }
     proc = run_snakemake(args, cwd=work, timeout=QUICK_TIMEOUT, extra_env=env)
 
-    assert submissions(proc.stderr), "no sbatch submission in the SLURM run"
+    # What went through sbatch: the specimen as one job, each stage's DEM runs as one job
+    # array (a task per run, each logged under the array's id), nothing else: the
+    # bookkeeping rules are localrules and ran in this process.
+    single, arrays = submissions(proc.stderr)
+    assert len(single) == 1 and sorted(arrays.values()) == [4, 16], (single, arrays)
+    logs = work / ".snakemake" / "slurm_logs"
+    assert sorted(d.name for d in logs.iterdir()) == ["rule_dem_puncture", "rule_generate_block"]
+    tasks = sorted(f.stem for f in (logs / "rule_dem_puncture").glob("*.log"))
+    assert tasks == sorted(f"{a}_{t}" for a, n in arrays.items() for t in range(1, n + 1)), tasks
+    # ... and slurmctld ran the job and every task to completion.
+    jobs = slurm_jobs()
+    ran = {own: state for own, (submitted, state) in jobs.items() if submitted in set(single) | set(arrays)}
+    assert len(ran) == 1 + 16 + 4 and set(ran.values()) == {"COMPLETED"}, ran
+
     slurm_csvs = sorted(p.relative_to(work) for p in work.glob(QUICK_RESULTS_GLOB))
     stages = {rel.parts[1] for rel in slurm_csvs}
     assert {"screening", "ascent"} <= stages and not stages & {"bbd", "optimum", "verify"}, stages

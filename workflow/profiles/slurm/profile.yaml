@@ -9,15 +9,13 @@
 # Submit every job with sbatch through the slurm executor plugin.
 executor: slurm
 
-# At most this many SLURM jobs queued or running at once (a group counts as one). With
-# the executor plugin, --jobs is the submission limit, not a core count.
+# At most this many SLURM jobs queued or running at once (an array counts once per task).
+# With the executor plugin, --jobs is the submission limit, not a core count.
 jobs: 100
 
-# Upper bound on the CPUs of one submitted job. Snakemake packs the members of a job group
-# into layers that fit this width, so a group of 8 one-thread DEM runs asks for 4 CPUs,
-# 4 x mem_mb and 2 x runtime (2 layers) instead of 8 CPUs. Must not exceed the CPUs of a
-# node: a wider group job stays PENDING for ever (reason PartitionConfig) while snakemake
-# waits silently. Raise it on clusters with wider nodes; the tests pass --cores 2.
+# Upper bound on the CPUs of one submitted job. Must not exceed the CPUs of a node: a wider
+# job stays PENDING for ever (reason PartitionConfig) while snakemake waits silently.
+# Raise it on clusters with wider nodes; the tests pass --cores 2.
 cores: 4
 
 # Shared filesystems (NFS, Lustre, GPFS) show files written on a compute node to the login
@@ -60,16 +58,13 @@ slurm-jobname-prefix: plugcal
 # plugin deletes them by default); rule logs go to logs/ regardless.
 slurm-keep-successful-logs: true
 
-# Group the DEM design points: one sbatch per 8 runs of dem_puncture instead of one per
-# run, so a sweep does not flood the scheduler with short jobs. Inside a group Snakemake
-# runs the members in parallel up to `cores`, then the next layer. The group name carries
-# the {stage} wildcard: one group per stage. A single name for all stages is rejected
-# ("Group dem depends on itself"), because the ascent runs depend, via the screening
-# analysis, on the screening runs. group-components is keyed by the unexpanded name.
-groups:
-  dem_puncture: "dem_{stage}"
-group-components:
-  "dem_{stage}": 8
+# The DEM design points of a stage go to SLURM as one job array (one sbatch, one task
+# per run, each task with its own CPU and memory) instead of one sbatch per run, so a
+# sweep does not flood the scheduler with short jobs. Not job groups: with plugin 2.8.0
+# the members of a group job run one at a time inside their allocation (the plugin starts
+# the group with `--jobs 1`; snakemake-executor-plugin-slurm issue #469), so a group of 8
+# one-thread DEM runs held 4 CPUs and used one (docs/slurm.md).
+slurm-array-jobs: dem_puncture
 
 # A job can briefly fail on a node (I/O hiccup, preemption); retry it once.
 retries: 1
