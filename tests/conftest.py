@@ -1,4 +1,4 @@
-"""Suite-wide test selection for ``make test-fast``.
+"""Suite-wide test selection for ``make test-fast``, and the SLURM controller kept up.
 
 ``make test`` runs everything. ``make test-fast`` deselects the markers ``slow``,
 ``workflow`` and ``slurm`` (``pyproject.toml``) to keep the edit loop under two minutes on
@@ -11,7 +11,14 @@ the fast set. A node id without parameters marks every parametrisation.
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
 import pytest
+
+SLURM_SCRIPTS = Path(__file__).resolve().parent / "slurm"
 
 SLOW = (
     # whole verification cases that run bonded chains and rotating pairs (10-14 s each)
@@ -38,3 +45,29 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if _is_slow(item.nodeid):
             item.add_marker(pytest.mark.slow)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def slurm_controller_if_installed():
+    """Keep the local SLURM test cluster up for the session where slurm is installed.
+
+    The SLURM executor plugin, installed with the project, asks slurmctld for its
+    configuration (``scontrol show config``, timeout 10 s) whenever Snakemake starts, to
+    word its help text. With slurm installed and no controller running that costs 9 s per
+    ``snakemake`` call, and the suite makes many (dry runs of the start-up checks and
+    the rerun triggers, the quick runs). With the cluster up the call answers at once; the
+    SLURM test (tests/workflow/test_slurm_cluster.py) uses the same cluster. Nothing is
+    installed here: on a machine without slurm, or not as root, this does nothing and the
+    SLURM test installs and starts the cluster itself.
+    """
+    if os.geteuid() != 0 or not shutil.which("slurmctld"):
+        yield
+        return
+    start = subprocess.run(["bash", str(SLURM_SCRIPTS / "start_local_slurm.sh")],
+                           capture_output=True, text=True, timeout=300)
+    # a cluster that does not come up is the SLURM test's failure to report, not every test's
+    started_here = start.returncode == 0 and "already running" not in start.stdout
+    yield
+    if started_here:
+        subprocess.run(["bash", str(SLURM_SCRIPTS / "stop_local_slurm.sh")],
+                       capture_output=True, text=True, timeout=120)
