@@ -233,10 +233,15 @@ def test_quick_workflow_under_slurm(local_slurm, finished, tmp_path):
     assert sorted(d.name for d in logs.iterdir()) == ["rule_dem_puncture", "rule_generate_block"]
     tasks = sorted(f.stem for f in (logs / "rule_dem_puncture").glob("*.log"))
     assert tasks == sorted(f"{a}_{t}" for a, n in arrays.items() for t in range(1, n + 1)), tasks
-    # ... and slurmctld ran the job and every task to completion.
+    # ... and slurmctld ran them to completion: every one it still lists is COMPLETED.
+    # It lists a finished job for MinJobAge (300 s), so the earlier ones may be gone on a
+    # slow machine; the ascent array's four tasks, the last to finish, are all there.
     jobs = slurm_jobs()
-    ran = {own: state for own, (submitted, state) in jobs.items() if submitted in set(single) | set(arrays)}
-    assert len(ran) == 1 + 16 + 4 and set(ran.values()) == {"COMPLETED"}, ran
+    ran = {own: (submitted, state) for own, (submitted, state) in jobs.items()
+           if submitted in set(single) | set(arrays)}
+    assert {state for _, state in ran.values()} == {"COMPLETED"}, ran
+    last_array = next(a for a, n in arrays.items() if n == 4)
+    assert sum(submitted == last_array for submitted, _ in ran.values()) == 4, ran
 
     slurm_csvs = sorted(p.relative_to(work) for p in work.glob(QUICK_RESULTS_GLOB))
     stages = {rel.parts[1] for rel in slurm_csvs}
