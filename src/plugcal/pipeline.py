@@ -523,8 +523,8 @@ def target_features(cfg) -> list[str]:
     return list((cfg.get("targets") or {}).get("features") or [PEAK])
 
 
-def measured_features(paths, puncture_cfg=None) -> tuple[pd.DataFrame, dict]:
-    """The curve features of every measured replicate and their spread.
+def measured_feature_curves(paths, puncture_cfg=None) -> list:
+    """Every measured replicate with its curve features, as the report draws them.
 
     Parameters
     ----------
@@ -535,6 +535,29 @@ def measured_features(paths, puncture_cfg=None) -> tuple[pd.DataFrame, dict]:
 
     Returns
     -------
+    list of :class:`~plugcal.report.figures.FeatureCurve`
+        One per replicate, in file order (SI; ``measured`` true).
+    """
+    from .report.figures import FeatureCurve
+    from .specimen.features import curve_features, windows_of
+    from .specimen.setup import puncture_spec_from_config
+    from .stats.measured_curves import read_measured_curves
+
+    windows = windows_of(puncture_spec_from_config({"puncture": dict(puncture_cfg or {})}))
+    return [FeatureCurve(label=c.label, displacement_m=c.displacement_m, force_n=c.force_n,
+                         features=curve_features(c.displacement_m, c.force_n, **windows, where=c.label),
+                         measured=True, **windows)
+            for c in read_measured_curves(paths)]
+
+
+def measured_features(paths, puncture_cfg=None) -> tuple[pd.DataFrame, dict]:
+    """The curve features of every measured replicate and their spread.
+
+    ``paths`` and ``puncture_cfg`` as for :func:`measured_feature_curves`, which reads and
+    computes them.
+
+    Returns
+    -------
     (DataFrame, dict)
         One row per replicate (``replicate`` and :data:`~plugcal.specimen.features.FEATURES`,
         SI), and ``{feature: spread}`` (:func:`~plugcal.stats.measured_curves.replicate_spread`)
@@ -542,14 +565,10 @@ def measured_features(paths, puncture_cfg=None) -> tuple[pd.DataFrame, dict]:
     """
     import math
 
-    from .specimen.features import FEATURES, curve_features, windows_of
-    from .specimen.setup import puncture_spec_from_config
-    from .stats.measured_curves import read_measured_curves, replicate_spread
+    from .specimen.features import FEATURES
+    from .stats.measured_curves import replicate_spread
 
-    windows = windows_of(puncture_spec_from_config({"puncture": dict(puncture_cfg or {})}))
-    curves = read_measured_curves(paths)
-    rows = [{"replicate": c.label, **curve_features(c.displacement_m, c.force_n, **windows, where=c.label)}
-            for c in curves]
+    rows = [{"replicate": c.label, **c.features} for c in measured_feature_curves(paths, puncture_cfg)]
     table = pd.DataFrame(rows, columns=["replicate", *FEATURES])
     spread = {f: replicate_spread(dict(zip(table["replicate"], table[f])), f) for f in FEATURES
               if all(math.isfinite(v) for v in table[f])}
@@ -694,3 +713,15 @@ def verify_ttest_stage(cfg, responses_csv, out_json):
         measured = pd.read_csv(phys).iloc[:, 0].to_numpy(float)
         out["independent"] = independent_ttest(sims, measured, confidence=1.0 - alpha_of(cfg)).to_dict()
     atomic_write_json(out_json, out)
+
+
+# ---------------------------------------------------------------- report
+def render_report_stage(cfg, inputs, out_html):
+    """The calibration report (:func:`plugcal.report.calibration.render_calibration_report`)
+    with what only this layer joins: the measured curves of ``targets.measured_curves``
+    with their features (the DEM runs' windows)."""
+    from .report.calibration import render_calibration_report
+
+    paths = list((cfg.get("targets") or {}).get("measured_curves") or [])
+    measured = measured_feature_curves(paths, cfg.get("puncture")) if paths else []
+    return render_calibration_report(cfg, inputs, out_html, measured=measured)

@@ -192,9 +192,9 @@ def paper_replay_audit(cfg, i, o):
 
 
 def render_report(cfg, i, o):
-    from .report.calibration import render_calibration_report
+    from .pipeline import render_report_stage
 
-    render_calibration_report(cfg, dict(i.items()), o[0])
+    render_report_stage(cfg, dict(i.items()), o[0])
 
 
 #: the rules whose entry point is the function of their name (workflow/scripts/step.py);

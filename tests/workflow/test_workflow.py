@@ -76,6 +76,25 @@ def test_the_report_shows_the_verification_and_the_page_fixes(finished):
     assert html.count('<tr class="hl">') == int((audit["verdict"] == "disagrees").sum()) > 0
 
 
+def test_the_report_overlays_the_verification_curves_with_their_features(finished):
+    """Issue 23, item 5: the verification runs' curves with the features marked, and the
+    table of their features in display units, each run's peak force its result.json's."""
+    from plugcal.report.figures import FEATURE_DISPLAY
+    from plugcal.report.html import format_value
+
+    html = (finished / "reports" / "calibration_report.html").read_text()
+    assert "Force–displacement curves: verification runs" in html
+    for head, _ in FEATURE_DISPLAY.values():
+        assert f"<th>{head}</th>" in html, head
+    for run in sorted((finished / "results/verify/runs").iterdir()):
+        res = json.loads((run / "result.json").read_text())
+        assert f"<td>verification run {run.name} (seed {res['block_seed']})</td>" in html
+        assert f"<td>{format_value(res['features']['peak_force_n'])}</td>" in html
+    assert "verification runs: mean ± SD" in html
+    # the quick config names no other published result
+    assert "The other published seed" not in html
+
+
 def test_stage_tables_are_consistent(finished):
     scr = pd.read_csv(finished / "results/screening/responses.csv")
     assert len(scr) == 16 and scr["max_force_n"].gt(0).all()

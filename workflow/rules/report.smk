@@ -55,6 +55,8 @@ rule render_report:
             f"results/benchmarks/dem_puncture/{stage}/{run}.tsv" for stage in STAGES for run in runs_of(stage)
         ],
         paper=PAPER_FILES,
+        # drawn beside the verification runs' curves (runs above), features marked
+        measured=config["targets"]["measured_curves"],
     output:
         report("reports/calibration_report.html", caption="../report/workflow.rst", category="Report"),
     log:

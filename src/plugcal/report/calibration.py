@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import platform
 import subprocess
 from pathlib import Path
@@ -18,6 +19,7 @@ from ..paper_data import block_model_counts
 from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
 from ..specimen.setup import puncture_spec_from_config
 from ..stats.paper import COLUMNS
+from .figures import FEATURE_DISPLAY, FeatureCurve, feature_curves_chart
 from .html import Page
 
 DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N/m^3"),
@@ -325,6 +327,70 @@ def verification_tables(tt: dict) -> list[tuple[pd.DataFrame, str]]:
     return out
 
 
+# ---------------------------------------------------------------- force–displacement curves (issue 23, item 5)
+def verification_curve(run_dir) -> FeatureCurve:
+    """A verification run's feature series with the features and windows its
+    ``result.json`` recorded (:func:`plugcal.specimen.run.feature_series`)."""
+    from types import SimpleNamespace
+
+    from ..specimen.features import windows_of
+    from ..specimen.run import feature_series
+
+    d, f, result = feature_series(run_dir)
+    # the windows the run itself used (its protocol record), not today's config
+    windows = windows_of(SimpleNamespace(**result["puncture"]))
+    # result.json holds an undefined feature as null (JSON has no NaN)
+    features = {k: math.nan if v is None else float(v) for k, v in result["features"].items()}
+    return FeatureCurve(label=f"verification run {Path(run_dir).name} (seed {result['block_seed']})",
+                        displacement_m=d, force_n=f, features=features, **windows)
+
+
+def feature_table(curves) -> pd.DataFrame:
+    """The features of each curve (``figures.FeatureCurve``) in display units (heads in
+    words with units, :data:`figures.FEATURE_DISPLAY`), and under each group of two or more
+    (the DEM runs, the measured replicates) its mean ± SD (n - 1)."""
+    from ..stats.measured_curves import replicate_spread
+
+    rows = []
+    for measured, group in ((False, "verification runs"), (True, "measured replicates")):
+        members = [c for c in curves if c.measured == measured]
+        for c in members:
+            rows.append({"curve": c.label, **{head: float(c.features[f]) * s for f, (head, s) in FEATURE_DISPLAY.items()}})
+        if len(members) < 2:
+            continue
+        row = {"curve": f"{group}: mean ± SD"}
+        for f, (head, s) in FEATURE_DISPLAY.items():
+            values = {c.label: float(c.features[f]) for c in members}
+            if all(np.isfinite(v) for v in values.values()):     # blank where a window left a curve
+                sp = replicate_spread(values, f)
+                # equal values (a peak at the stroke's end in every run) leave rounding noise, not a spread
+                sd = 0.0 if sp["sd"] <= 1e-9 * abs(sp["mean"]) else sp["sd"]
+                row[head] = f"{sp['mean'] * s:.4g} ± {sd * s:.2g}"
+        rows.append(row)
+    return pd.DataFrame(rows, columns=["curve", *(h for h, _ in FEATURE_DISPLAY.values())])
+
+
+def curves_section(sec, run_dirs, measured=()) -> None:
+    """The subsection of the force–displacement curves of the verification runs (and the
+    measured curves when given) with their features marked, and the table of the features."""
+    curves = [verification_curve(d) for d in run_dirs] + list(measured)
+    title = "Force–displacement curves: verification runs" + (" and measured curves" if measured else "")
+    sub = sec.section(title)
+    if not curves:
+        return
+    c0 = curves[0]
+    (sa, sb), (ra, rb) = c0.stiffness_window_m, c0.residual_window_m
+    sub.figure(feature_curves_chart(curves, title), caption=(
+        "Each curve is the series its features were computed from (puncture.peak_series for a DEM run), "
+        f"displacement counted from the trigger point. Marked on each: the peak force (dot; square for a measured "
+        f"replicate), the initial-stiffness secant over {sa * 1e3:g}–{sb * 1e3:g} mm of stroke (thick segment, its ends ticked), and "
+        f"the residual window {ra * 1e3:g}–{rb * 1e3:g} mm after the peak (shaded) with the mean force over it (dotted)."))
+    _table(sub, feature_table(curves), caption=(
+        "The curve features (plugcal.specimen.features) of each curve; a blank cell: the feature's window leaves "
+        "that curve." + (" The measured replicates' features use the config's puncture: windows, the DEM runs' own."
+                         if measured else "")))
+
+
 def screening_diagnostics(sec, cfg: dict, scr: pd.DataFrame, an: dict, path: dict, alpha: float, figures) -> None:
     """Under Table 4: the alias chains of the screening fraction, every contrast's effect
     with Lenth's PSE and margins of error (and the half-normal plot), the share of the error
@@ -592,8 +658,21 @@ def uncertainty_tables(unc: dict) -> tuple[list[str], list[tuple[pd.DataFrame, s
     return text, [(frame, caption)]
 
 
-def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
-    """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
+def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=()) -> Path:
+    """Write ``reports/calibration_report.html`` from the workflow's stage outputs.
+
+    Parameters
+    ----------
+    cfg : dict
+        The validated config.
+    inputs : dict
+        The render rule's named inputs (stage outputs and run directories).
+    out_path : path
+        The HTML file.
+    measured : sequence of :class:`~plugcal.report.figures.FeatureCurve`
+        The measured replicates with their features (:func:`plugcal.pipeline.measured_feature_curves`),
+        drawn and tabulated with the verification runs'.
+    """
     from ..stats.paper import load_paper_tables, paper_optimum_point
     from ..stats.quadratic import QuadraticResult
     from . import figures
@@ -800,8 +879,7 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     for frame, caption in verification_tables(tt):
         _table(sec, frame, caption=caption)
     sec.figure(figures.verification_chart(list(ver["max_force_n"]), target), caption="Simulated replicates beside the measured mean.", width="50%")
-    verify_runs = [d for d in runs if "/verify/" in str(d)]
-    sec.figure(_png_curves(verify_runs, "Verification runs"), caption="Force–displacement curves at the optimum.")
+    curves_section(sec, [d for d in runs if "/verify/" in str(d)], measured)
 
     # ---------------------------------------------------------------- the paper's optimum
     sec = page.section("Our DEM at the paper's optimum")

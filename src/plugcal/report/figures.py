@@ -1,4 +1,6 @@
-"""Matplotlib (Agg) figures for the statistics pages; every function returns PNG bytes.
+"""Matplotlib (Agg) figures for the statistics pages and the report; the chart functions
+return PNG bytes (:func:`feature_curves_figure` the figure itself, :func:`feature_marks`
+the coordinates it marks).
 
 Natural-unit axes are labelled in display units (x10^6 N/m^3, mm) only here, via the
 ``display_scale`` / ``units`` arguments; the data passed in are SI.
@@ -8,6 +10,7 @@ from __future__ import annotations
 
 import io
 import itertools
+from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -223,3 +226,140 @@ def half_normal_plot(labels: Sequence[str], effects: Sequence[float], pse: float
     ax.legend(fontsize=7, loc="lower right")
     ax.set_title(title or "Half-normal plot of the effects (Lenth's method)", fontsize=10)
     return _png(fig)
+
+
+# ---------------------------------------------------------------- force–displacement curves with features
+#: display edge of the curve features (issue 23, item 5): (column head with unit, multiplier
+#: from SI); mm and mJ because a texture analyser's export and the figure's axis are in mm
+FEATURE_DISPLAY = {
+    "peak_force_n": ("peak force [N]", 1.0),
+    "peak_displacement_m": ("displacement at the peak [mm]", 1e3),
+    "work_to_peak_j": ("work to the peak [mJ]", 1e3),
+    "initial_stiffness_n_per_m": ("initial stiffness [N/mm]", 1e-3),
+    "residual_force_n": ("residual force [N]", 1.0),
+}
+
+
+@dataclass(frozen=True, eq=False)
+class FeatureCurve:
+    """One force–displacement curve with the features computed from it (SI throughout).
+
+    Attributes
+    ----------
+    label : str
+        Legend and table name, e.g. ``"verification run 001"`` or ``"c.csv:A1"``.
+    displacement_m : ndarray
+        Displacement from the trigger point [m], the series the features were computed on.
+    force_n : ndarray
+        Force on the indenter at those displacements [N].
+    features : mapping
+        :data:`plugcal.specimen.features.FEATURES` -> value [SI] (NaN where undefined).
+    stiffness_window_m, residual_window_m : (float, float)
+        The windows the features used [m] (the residual's counted from the peak).
+    measured : bool
+        A measured replicate (drawn in grey, square peak marker) rather than a DEM run.
+    """
+
+    label: str
+    displacement_m: np.ndarray
+    force_n: np.ndarray
+    features: Mapping[str, float]
+    stiffness_window_m: tuple[float, float]
+    residual_window_m: tuple[float, float]
+    measured: bool = False
+
+
+def feature_marks(curve: FeatureCurve) -> dict:
+    """Where the features of ``curve`` are drawn, in data coordinates [m, N].
+
+    Returns
+    -------
+    dict
+        ``peak``: ``(d, F)`` of the peak; ``stiffness``: ``((a, F(a)), (b, F(a) + k (b - a)))``,
+        the secant over the stiffness window with the recorded slope k [N/m] (F(a)
+        interpolated on the curve, so the segment lies on it at both ends); ``residual``:
+        ``(d_peak + a, d_peak + b, mean force)``, the span the residual force is averaged
+        over and its value. A mark is None where its feature is NaN (its window leaves the
+        curve).
+    """
+    f = curve.features
+    d, force = np.asarray(curve.displacement_m, float), np.asarray(curve.force_n, float)
+
+    def defined(*keys):
+        return all(np.isfinite(float(f.get(k, np.nan))) for k in keys)
+
+    marks = {"peak": None, "stiffness": None, "residual": None}
+    if defined("peak_force_n", "peak_displacement_m"):
+        marks["peak"] = (float(f["peak_displacement_m"]), float(f["peak_force_n"]))
+    if defined("initial_stiffness_n_per_m"):
+        a, b = (float(v) for v in curve.stiffness_window_m)
+        fa = float(np.interp(a, d, force))
+        marks["stiffness"] = ((a, fa), (b, fa + float(f["initial_stiffness_n_per_m"]) * (b - a)))
+    if defined("residual_force_n", "peak_displacement_m"):
+        a, b = (float(f["peak_displacement_m"]) + float(v) for v in curve.residual_window_m)
+        marks["residual"] = (a, b, float(f["residual_force_n"]))
+    return marks
+
+
+def feature_curves_figure(curves: Sequence[FeatureCurve], title: str = ""):
+    """The matplotlib figure of :func:`feature_curves_chart` (for tests of what it draws).
+
+    Each curve in its colour (the measured ones in greys, dashed), with its features marked:
+    the peak as a marker (artist label ``peak: <label>``), the initial-stiffness secant as a
+    thick segment (``stiffness: <label>``), the residual window as a shaded span with its
+    mean as a line (``residual: <label>``). Axes in mm and N: SI is converted here only.
+    """
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.2, 4.2))
+    n_meas = sum(c.measured for c in curves)
+    sim_colours = plt.get_cmap("tab10")
+    grey = plt.get_cmap("Greys")
+    mm = 1e3
+    k_sim = k_meas = 0
+    for c in curves:
+        # measured replicates in greys, dashed, so the DEM runs' colours stay readable beside them
+        if c.measured:
+            colour, style, marker = grey(0.45 + 0.45 * k_meas / max(n_meas - 1, 1)), "--", "s"
+            k_meas += 1
+        else:
+            colour, style, marker = sim_colours(k_sim % sim_colours.N), "-", "o"
+            k_sim += 1
+        ax.plot(np.asarray(c.displacement_m) * mm, c.force_n, style, lw=1.0, color=colour, label=c.label)
+        m = feature_marks(c)
+        if m["peak"]:
+            ax.plot([m["peak"][0] * mm], [m["peak"][1]], marker, ms=7, mfc=colour, mec="k", mew=0.8,
+                    ls="none", label=f"_peak: {c.label}", gid=f"peak: {c.label}")
+        if m["stiffness"]:
+            (a, fa), (b, fb) = m["stiffness"]
+            # ticks at the window's ends: the secant lies on the curve and would not show where it stops
+            ax.plot([a * mm, b * mm], [fa, fb], "-", lw=3.2, color=colour, alpha=0.55, solid_capstyle="butt",
+                    marker="|", ms=11, mew=1.6, mec="k",
+                    label=f"_stiffness: {c.label}", gid=f"stiffness: {c.label}")
+        if m["residual"]:
+            a, b, level = m["residual"]
+            ax.axvspan(a * mm, b * mm, color=colour, alpha=0.08, lw=0)
+            ax.plot([a * mm, b * mm], [level, level], ":", lw=2.0, color=colour,
+                    label=f"_residual: {c.label}", gid=f"residual: {c.label}")
+    # one legend entry per kind of mark, beside the curves' own entries
+    keys = [Line2D([], [], marker="o", ls="none", mfc="w", mec="k", label="peak force (square: measured)"),
+            Line2D([], [], lw=3.2, color="#888", alpha=0.55, marker="|", ms=11, mew=1.6, mec="k",
+                   label="initial-stiffness secant, window ends ticked"),
+            Patch(color="#888", alpha=0.25, label="residual window, its mean dotted")]
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + keys, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              title="curves and features", title_fontsize=7)
+    ax.set_xlabel("displacement from the trigger point [mm]")
+    ax.set_ylabel("force [N]")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.set_title(title or "Force–displacement curves with their features", fontsize=10)
+    return fig
+
+
+def feature_curves_chart(curves: Sequence[FeatureCurve], title: str = "") -> bytes:
+    """PNG of the force–displacement curves with their features marked
+    (:func:`feature_curves_figure`)."""
+    return _png(feature_curves_figure(curves, title))

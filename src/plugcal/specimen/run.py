@@ -1,4 +1,5 @@
-"""Run a puncture test and write its outputs (shared by the CLI and the workflow)."""
+"""Run a puncture test and write its outputs (shared by the CLI and the workflow), and read
+a run directory's feature series back (the report)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io import atomic_directory, atomic_write_csv, atomic_write_json
+from ..errors import PlugcalError
+from ..io import atomic_directory, atomic_write_csv, atomic_write_json, read_json
 
 
 def _snapshot_writer(directory: Path, store: dict):
@@ -62,3 +64,50 @@ def puncture_to_directory(block, params, spec, materials, interactions, out, sna
             (tmp / "stages.png").write_bytes(render_stages(stages, block.r, spec.cone))
         atomic_write_json(tmp / "result.json", result)
     return result
+
+
+def feature_series(run_dir) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The force–displacement series a run's curve features were computed from, read back
+    from its directory (as :func:`puncture_to_directory` wrote it).
+
+    The series is the run's ``puncture.peak_series``: the forward stroke of
+    ``force_displacement.csv`` (``force_smoothed_n`` for ``smoothed``, ``force_n`` for
+    ``interval``) or ``samples_10hz.csv`` (``sampled``), so that the features recorded in
+    ``result.json`` lie on the curve drawn.
+
+    Parameters
+    ----------
+    run_dir : path
+        A run directory ``<stage>/runs/<run>/``.
+
+    Returns
+    -------
+    (ndarray, ndarray, dict)
+        Displacement from the trigger point [m], force [N], and the run's ``result.json``.
+
+    Raises
+    ------
+    PlugcalError
+        A missing file, or a ``result.json`` without ``features`` (written before the curve
+        features existed: rerun its DEM job).
+    """
+    import pandas as pd
+
+    run_dir = Path(run_dir)
+    result = read_json(run_dir / "result.json")
+    if "features" not in result:
+        raise PlugcalError(f"{run_dir / 'result.json'}: no curve features (written before they existed; "
+                           f"rerun this DEM job)")
+    series = result.get("puncture", {}).get("peak_series", "smoothed")
+    name = "samples_10hz.csv" if series == "sampled" else "force_displacement.csv"
+    path = run_dir / name
+    if not path.is_file():
+        raise PlugcalError(f"{path}: not found (a run directory holds it beside result.json)")
+    table = pd.read_csv(path)
+    disp = table["displacement_m"].to_numpy(float)
+    if series == "sampled":             # the 10 Hz samples start at the trigger and stop at the bottom
+        return disp, table["force_n"].to_numpy(float), result
+    # the forward stroke as run_puncture selects it: after the trigger, up to the deepest point
+    forward = (disp >= 0) & (np.arange(len(disp)) <= int(np.argmax(disp)))
+    column = "force_smoothed_n" if series == "smoothed" else "force_n"
+    return disp[forward], table[column].to_numpy(float)[forward], result
