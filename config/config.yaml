@@ -82,3 +82,8 @@ verify:
   replicates: 3
   physical_csv: null           # optional CSV of physical replicate forces [N]
   equivalence_margin: 0.05     # TOST margin relative to target_force (+-5 %)
+
+report:
+  # the published sibling of this run, the same experiment on specimens of another seed
+  # (config/seed2.yaml): the verification section says what its verification gave
+  compare_with: reports/results_seed2

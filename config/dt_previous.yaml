@@ -8,3 +8,5 @@ puncture:
   dt_rayleigh_fraction: 0.2
   dt_bond_fraction: 0.5
   max_contact_stability: 0     # the stability monitor did not exist then: off
+report:
+  compare_with: null   # the published second seed ran on today's rule: not this experiment

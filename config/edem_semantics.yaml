@@ -8,3 +8,5 @@ puncture:
   bond_lifetime: contact       # a bond ends once its contact spheres separate (EDEM: contacts only)
   bond_network: shared         # one network, formed at formation_contact_radius, for every run
   formation_contact_radius: 1.05e-3   # centre distance 2.1 mm: 5.9 bonds per particle (paper 5.7)
+report:
+  compare_with: null   # the published seeds ran on plugcal's reading, not this one

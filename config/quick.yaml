@@ -24,3 +24,5 @@ optimise:
   starts: 20
 verify:
   replicates: 3
+report:
+  compare_with: null   # config.yaml's sibling is a paper-scale result, not this experiment's

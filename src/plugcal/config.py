@@ -227,6 +227,7 @@ def check_workflow_config(config, files=(), user_files=(), log=None) -> None:
     check_design(_with_defaults(config), source,
                  locate=(lambda keys: _source_of(keys, files)) if files else None)
     check_targets(config, source)
+    check_compare_with(_with_defaults(config), _source_of(["report", "compare_with"], files) if files else source)
 
 
 def check_targets(cfg, source="config") -> None:
@@ -243,6 +244,24 @@ def check_targets(cfg, source="config") -> None:
         target_goals(cfg)
     except PlugcalError as exc:
         raise PlugcalError(f"{source}: {exc}") from None
+
+
+def check_compare_with(cfg, source="config") -> None:
+    """``report.compare_with`` before any job: the other published result's ``ttest.json``
+    exists, holds a verification and tested this run's ``target_force``
+    (:func:`plugcal.report.calibration.read_other_seed_ttest`, which the report calls too),
+    so a bad file stops the workflow here and not after every DEM job, in the report."""
+    from .pipeline import alpha_of, compare_with_ttest
+    from .report.calibration import read_other_seed_ttest
+
+    path = compare_with_ttest(cfg)
+    if path is None:
+        return
+    try:
+        read_other_seed_ttest(path, float(cfg["target_force"]), float(cfg["verify"]["equivalence_margin"]),
+                              alpha_of(cfg))
+    except PlugcalError as exc:
+        raise PlugcalError(f"{source}: report.compare_with: {exc}") from None
 
 
 def _with_defaults(config) -> dict:

@@ -716,12 +716,21 @@ def verify_ttest_stage(cfg, responses_csv, out_json):
 
 
 # ---------------------------------------------------------------- report
+def compare_with_ttest(cfg) -> str | None:
+    """The ``ttest.json`` of the other published result ``report.compare_with`` names (a
+    directory such as ``reports/results_seed2``), or None when it names none. The render
+    rule declares it as an input and the report reads it: one place joins the path."""
+    other = (cfg.get("report") or {}).get("compare_with")
+    return str(Path(other) / "ttest.json") if other else None
+
+
 def render_report_stage(cfg, inputs, out_html):
     """The calibration report (:func:`plugcal.report.calibration.render_calibration_report`)
     with what only this layer joins: the measured curves of ``targets.measured_curves``
-    with their features (the DEM runs' windows)."""
+    with their features (the DEM runs' windows) and the other published seed's verification
+    (``report.compare_with``)."""
     from .report.calibration import render_calibration_report
 
     paths = list((cfg.get("targets") or {}).get("measured_curves") or [])
     measured = measured_feature_curves(paths, cfg.get("puncture")) if paths else []
-    return render_calibration_report(cfg, inputs, out_html, measured=measured)
+    return render_calibration_report(cfg, inputs, out_html, measured=measured, other_ttest=compare_with_ttest(cfg))

@@ -598,3 +598,21 @@ cases:
     files:
       user.yaml: "puncture: {stiffness_window_start: 3.0e-3, stiffness_window_end: 1.0e-3}\n"
     expect: "puncture.stiffness_window_start/_end: needs 0 <= start < end [m], got [0.003, 0.001]"
+  # -------------------------- report.compare_with: the other published seed (issue 22, item 2)
+  - id: workflow-compare-with-missing
+    workflow: [user.yaml]
+    files:
+      user.yaml: "report: {compare_with: nowhere}\n"
+    expect: "user.yaml, line 1: report.compare_with: file not found: nowhere/ttest.json"
+  - id: workflow-compare-with-not-a-ttest
+    workflow: [user.yaml]
+    files:
+      user.yaml: "report: {compare_with: other}\n"
+      other/ttest.json: "{\"mean_n\": 4.7, \"target_n\": 4.633}\n"
+    expect: "other/ttest.json: no one_sample.n (not a ttest.json of plugcal's verify_ttest)"
+  - id: workflow-compare-with-another-target
+    workflow: [user.yaml]
+    files:
+      user.yaml: "report: {compare_with: other}\n"
+      other/ttest.json: "{\"replicates\": [0.5, 0.6, 0.7], \"mean_n\": 0.6, \"target_n\": 0.6, \"one_sample\": {\"n\": 3, \"sig_two_tailed\": 1.0}}\n"
+    expect: "other/ttest.json: tested against 0.6 N, not this run's target_force 4.633 N"

@@ -57,6 +57,8 @@ rule render_report:
         paper=PAPER_FILES,
         # drawn beside the verification runs' curves (runs above), features marked
         measured=config["targets"]["measured_curves"],
+        # the other published seed's verification, named in the verification section
+        compare_with=lambda wildcards: pipeline.compare_with_ttest(config) or [],
     output:
         report("reports/calibration_report.html", caption="../report/workflow.rst", category="Report"),
     log:

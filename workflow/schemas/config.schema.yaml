@@ -198,3 +198,13 @@ properties:
           work_to_peak_j: *measured_goal
           initial_stiffness_n_per_m: *measured_goal
           residual_force_n: *measured_goal
+  report:
+    description: "what the calibration report adds beside this run's results"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      compare_with:
+        description: "directory of the other published seed's results (e.g. reports/results_seed2): the verification section names its verdict, read from <dir>/ttest.json; null: none"
+        type: [string, "null"]
+        default: null

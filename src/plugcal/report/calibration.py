@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from ..errors import PlugcalError
 from ..io import read_json
 from ..paper_data import block_model_counts
 from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
@@ -325,6 +326,93 @@ def verification_tables(tt: dict) -> list[tuple[pd.DataFrame, str]]:
                     f"(mean {ind['mean2']:.3f} N, SD {ind['std2']:.3f} N); Levene F = {ind['levene_f']:.3g}, "
                     f"P = {ind['levene_sig']:.3g}. The Welch row (equal variances not assumed) is the one to read."))
     return out
+
+
+# ---------------------------------------------------------------- the other published seed (issue 22, item 2)
+def _number(tt: dict, keys: tuple, path) -> float:
+    """``tt[k0][k1]…`` as a finite float, or a one-line error naming ``path`` and the key."""
+    value = tt
+    for k in keys:
+        if not isinstance(value, dict) or k not in value:
+            raise PlugcalError(f"{path}: no {'.'.join(keys)} (not a ttest.json of plugcal's verify_ttest)")
+        value = value[k]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise PlugcalError(f"{path}: {'.'.join(keys)} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def read_other_seed_ttest(path, target_force: float, margin: float, alpha: float) -> dict:
+    """The verification of the other published seed (``report.compare_with``), checked.
+
+    Parameters
+    ----------
+    path : path
+        Its ``ttest.json`` (:func:`plugcal.pipeline.verify_ttest_stage`).
+    target_force : float
+        This run's ``target_force`` [N]: the other result must have tested against it.
+    margin, alpha : float
+        This run's ``verify.equivalence_margin`` and significance level [-], for a file
+        written before the TOST existed (its equivalence is then computed here from its
+        replicates, and the sentence says so).
+
+    Returns
+    -------
+    dict
+        ``path``, ``n``, ``mean_n`` [N], ``target_n`` [N], ``p`` (two-tailed t-test),
+        ``equivalence`` (``margin``, ``p_value``, ``equivalent``) and ``tost_computed``.
+
+    Raises
+    ------
+    PlugcalError
+        One line naming the file: missing, not JSON, a key missing or not a number, fewer
+        than two replicates, or a target other than ``target_force``.
+    """
+    from ..stats.verification import equivalence_test
+
+    tt = read_json(path)        # a missing file or bad JSON: one line naming it
+    if not isinstance(tt, dict):
+        raise PlugcalError(f"{path}: expected a mapping of the verification's fields, got {type(tt).__name__}")
+    out = {"path": str(path), "n": int(_number(tt, ("one_sample", "n"), path)),
+           "mean_n": _number(tt, ("mean_n",), path), "target_n": _number(tt, ("target_n",), path),
+           "p": _number(tt, ("one_sample", "sig_two_tailed"), path)}
+    if abs(out["target_n"] - float(target_force)) > 1e-9 * abs(float(target_force)):
+        raise PlugcalError(f"{path}: tested against {out['target_n']:g} N, not this run's target_force "
+                           f"{float(target_force):g} N (report.compare_with must name a result of the same experiment)")
+    eq = tt.get("equivalence")
+    if eq is not None:
+        out["equivalence"] = {"margin": _number(tt, ("equivalence", "margin"), path),
+                              "p_value": _number(tt, ("equivalence", "p_value"), path),
+                              "equivalent": bool(eq.get("equivalent"))}
+        out["tost_computed"] = False
+        return out
+    reps = tt.get("replicates")
+    if not isinstance(reps, list) or len(reps) < 2:
+        raise PlugcalError(f"{path}: no equivalence test and no replicates to compute it from (needs 2 or more)")
+    values = [_number({"replicates": v}, ("replicates",), path) for v in reps]
+    try:
+        test = equivalence_test(values, out["target_n"], margin, alpha)
+    except PlugcalError as exc:
+        raise PlugcalError(f"{path}: {exc}") from None
+    out["equivalence"] = {"margin": test.margin, "p_value": test.p_value, "equivalent": test.equivalent}
+    out["tost_computed"] = True
+    return out
+
+
+def other_seed_sentence(other: dict, alpha: float) -> str:
+    """One sentence on the other published seed's verification (``other``:
+    :func:`read_other_seed_ttest`): its mean, its difference from the target, its t-test p
+    and its TOST verdict."""
+    diff = other["mean_n"] - other["target_n"]
+    eq = other["equivalence"]
+    t_verdict = "does not reject" if other["p"] > alpha else "rejects"
+    tost = "shows" if eq["equivalent"] else "does not show"
+    source = ("computed here from its replicates, its file predating the test"
+              if other["tost_computed"] else "from its file")
+    return (f"The other published seed ({other['path']}): mean of {other['n']} specimens {other['mean_n']:.3f} N, "
+            f"{abs(diff):.3f} N ({100 * abs(diff) / other['target_n']:.2f} %) {'above' if diff > 0 else 'below'} "
+            f"the target {other['target_n']:.3f} N; its one-sample t-test {t_verdict} equality at α = {alpha:g} "
+            f"(p = {other['p']:.3g}), and its TOST {tost} the mean within ±{100 * eq['margin']:g} % of the target "
+            f"(p = {eq['p_value']:.3g}; {source}).")
 
 
 # ---------------------------------------------------------------- force–displacement curves (issue 23, item 5)
@@ -658,7 +746,7 @@ def uncertainty_tables(unc: dict) -> tuple[list[str], list[tuple[pd.DataFrame, s
     return text, [(frame, caption)]
 
 
-def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=()) -> Path:
+def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=(), other_ttest=None) -> Path:
     """Write ``reports/calibration_report.html`` from the workflow's stage outputs.
 
     Parameters
@@ -672,6 +760,9 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=()) ->
     measured : sequence of :class:`~plugcal.report.figures.FeatureCurve`
         The measured replicates with their features (:func:`plugcal.pipeline.measured_feature_curves`),
         drawn and tabulated with the verification runs'.
+    other_ttest : path, optional
+        The other published seed's ``ttest.json`` (``report.compare_with``): the verification
+        section says what it gave.
     """
     from ..stats.paper import load_paper_tables, paper_optimum_point
     from ..stats.quadratic import QuadraticResult
@@ -873,6 +964,9 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=()) ->
     _table(sec, ver[["run", "block_seed", "max_force_n", "max_force_unsmoothed_n", "max_force_sampled_10hz_n"]],
            caption=f"{len(ver)} DEM runs at the optimum, each on a specimen of a new seed.")
     sec.note(verification_banner(tt, alpha))
+    if other_ttest:
+        sec.text(other_seed_sentence(read_other_seed_ttest(other_ttest, target, float(cfg["verify"]["equivalence_margin"]),
+                                                           alpha), alpha))
     pv = paper.published["verification"]
     _table(sec, pd.DataFrame([one]), caption=f"One-sample t-test against the measured {target:g} N (SPSS fields). "
                                              f"Paper: mean {pv['mean_n']:g} N, error {pv['relative_error_percent']:g} %, P = {pv['p_value']:g}.")
