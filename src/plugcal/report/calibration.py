@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import platform
 import subprocess
 from pathlib import Path
@@ -13,11 +14,13 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from ..errors import PlugcalError
 from ..io import read_json
 from ..paper_data import block_model_counts
 from ..specimen.puncture import RESTART_DT_FACTOR, PunctureSpec
 from ..specimen.setup import puncture_spec_from_config
 from ..stats.paper import COLUMNS
+from .figures import FEATURE_DISPLAY, FeatureCurve, feature_curves_chart
 from .html import Page
 
 DISPLAY = {"X1": (1e3, "mm"), "X2": (1e-6, "x10^6 N/m^3"), "X3": (1e-6, "x10^6 N/m^3"),
@@ -325,6 +328,157 @@ def verification_tables(tt: dict) -> list[tuple[pd.DataFrame, str]]:
     return out
 
 
+# ---------------------------------------------------------------- the other published seed (issue 22, item 2)
+def _number(tt: dict, keys: tuple, path) -> float:
+    """``tt[k0][k1]…`` as a finite float, or a one-line error naming ``path`` and the key."""
+    value = tt
+    for k in keys:
+        if not isinstance(value, dict) or k not in value:
+            raise PlugcalError(f"{path}: no {'.'.join(keys)} (not a ttest.json of plugcal's verify_ttest)")
+        value = value[k]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise PlugcalError(f"{path}: {'.'.join(keys)} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def read_other_seed_ttest(path, target_force: float, margin: float, alpha: float) -> dict:
+    """The verification of the other published seed (``report.compare_with``), checked.
+
+    Parameters
+    ----------
+    path : path
+        Its ``ttest.json`` (:func:`plugcal.pipeline.verify_ttest_stage`).
+    target_force : float
+        This run's ``target_force`` [N]: the other result must have tested against it.
+    margin, alpha : float
+        This run's ``verify.equivalence_margin`` and significance level [-], for a file
+        written before the TOST existed (its equivalence is then computed here from its
+        replicates, and the sentence says so).
+
+    Returns
+    -------
+    dict
+        ``path``, ``n``, ``mean_n`` [N], ``target_n`` [N], ``p`` (two-tailed t-test),
+        ``equivalence`` (``margin``, ``p_value``, ``equivalent``) and ``tost_computed``.
+
+    Raises
+    ------
+    PlugcalError
+        One line naming the file: missing, not JSON, a key missing or not a number, fewer
+        than two replicates, or a target other than ``target_force``.
+    """
+    from ..stats.verification import equivalence_test
+
+    tt = read_json(path)        # a missing file or bad JSON: one line naming it
+    if not isinstance(tt, dict):
+        raise PlugcalError(f"{path}: expected a mapping of the verification's fields, got {type(tt).__name__}")
+    out = {"path": str(path), "n": int(_number(tt, ("one_sample", "n"), path)),
+           "mean_n": _number(tt, ("mean_n",), path), "target_n": _number(tt, ("target_n",), path),
+           "p": _number(tt, ("one_sample", "sig_two_tailed"), path)}
+    if abs(out["target_n"] - float(target_force)) > 1e-9 * abs(float(target_force)):
+        raise PlugcalError(f"{path}: tested against {out['target_n']:g} N, not this run's target_force "
+                           f"{float(target_force):g} N (report.compare_with must name a result of the same experiment)")
+    eq = tt.get("equivalence")
+    if eq is not None:
+        out["equivalence"] = {"margin": _number(tt, ("equivalence", "margin"), path),
+                              "p_value": _number(tt, ("equivalence", "p_value"), path),
+                              "equivalent": bool(eq.get("equivalent"))}
+        out["tost_computed"] = False
+        return out
+    reps = tt.get("replicates")
+    if not isinstance(reps, list) or len(reps) < 2:
+        raise PlugcalError(f"{path}: no equivalence test and no replicates to compute it from (needs 2 or more)")
+    values = [_number({"replicates": v}, ("replicates",), path) for v in reps]
+    try:
+        test = equivalence_test(values, out["target_n"], margin, alpha)
+    except PlugcalError as exc:
+        raise PlugcalError(f"{path}: {exc}") from None
+    out["equivalence"] = {"margin": test.margin, "p_value": test.p_value, "equivalent": test.equivalent}
+    out["tost_computed"] = True
+    return out
+
+
+def other_seed_sentence(other: dict, alpha: float) -> str:
+    """One sentence on the other published seed's verification (``other``:
+    :func:`read_other_seed_ttest`): its mean, its difference from the target, its t-test p
+    and its TOST verdict."""
+    diff = other["mean_n"] - other["target_n"]
+    eq = other["equivalence"]
+    t_verdict = "does not reject" if other["p"] > alpha else "rejects"
+    tost = "shows" if eq["equivalent"] else "does not show"
+    source = ("computed here from its replicates, its file predating the test"
+              if other["tost_computed"] else "from its file")
+    return (f"The other published seed ({other['path']}): mean of {other['n']} specimens {other['mean_n']:.3f} N, "
+            f"{abs(diff):.3f} N ({100 * abs(diff) / other['target_n']:.2f} %) {'above' if diff > 0 else 'below'} "
+            f"the target {other['target_n']:.3f} N; its one-sample t-test {t_verdict} equality at α = {alpha:g} "
+            f"(p = {other['p']:.3g}), and its TOST {tost} the mean within ±{100 * eq['margin']:g} % of the target "
+            f"(p = {eq['p_value']:.3g}; {source}).")
+
+
+# ---------------------------------------------------------------- force–displacement curves (issue 23, item 5)
+def verification_curve(run_dir) -> FeatureCurve:
+    """A verification run's feature series with the features and windows its
+    ``result.json`` recorded (:func:`plugcal.specimen.run.feature_series`)."""
+    from types import SimpleNamespace
+
+    from ..specimen.features import windows_of
+    from ..specimen.run import feature_series
+
+    d, f, result = feature_series(run_dir)
+    # the windows the run itself used (its protocol record), not today's config
+    windows = windows_of(SimpleNamespace(**result["puncture"]))
+    # result.json holds an undefined feature as null (JSON has no NaN)
+    features = {k: math.nan if v is None else float(v) for k, v in result["features"].items()}
+    return FeatureCurve(label=f"verification run {Path(run_dir).name} (seed {result['block_seed']})",
+                        displacement_m=d, force_n=f, features=features, **windows)
+
+
+def feature_table(curves) -> pd.DataFrame:
+    """The features of each curve (``figures.FeatureCurve``) in display units (heads in
+    words with units, :data:`figures.FEATURE_DISPLAY`), and under each group of two or more
+    (the DEM runs, the measured replicates) its mean ± SD (n - 1)."""
+    from ..stats.measured_curves import replicate_spread
+
+    rows = []
+    for measured, group in ((False, "verification runs"), (True, "measured replicates")):
+        members = [c for c in curves if c.measured == measured]
+        for c in members:
+            rows.append({"curve": c.label, **{head: float(c.features[f]) * s for f, (head, s) in FEATURE_DISPLAY.items()}})
+        if len(members) < 2:
+            continue
+        row = {"curve": f"{group}: mean ± SD"}
+        for f, (head, s) in FEATURE_DISPLAY.items():
+            values = {c.label: float(c.features[f]) for c in members}
+            if all(np.isfinite(v) for v in values.values()):     # blank where a window left a curve
+                sp = replicate_spread(values, f)
+                # equal values (a peak at the stroke's end in every run) leave rounding noise, not a spread
+                sd = 0.0 if sp["sd"] <= 1e-9 * abs(sp["mean"]) else sp["sd"]
+                row[head] = f"{sp['mean'] * s:.4g} ± {sd * s:.2g}"
+        rows.append(row)
+    return pd.DataFrame(rows, columns=["curve", *(h for h, _ in FEATURE_DISPLAY.values())])
+
+
+def curves_section(sec, run_dirs, measured=()) -> None:
+    """The subsection of the force–displacement curves of the verification runs (and the
+    measured curves when given) with their features marked, and the table of the features."""
+    curves = [verification_curve(d) for d in run_dirs] + list(measured)
+    title = "Force–displacement curves: verification runs" + (" and measured curves" if measured else "")
+    sub = sec.section(title)
+    if not curves:
+        return
+    c0 = curves[0]
+    (sa, sb), (ra, rb) = c0.stiffness_window_m, c0.residual_window_m
+    sub.figure(feature_curves_chart(curves, title), caption=(
+        "Each curve is the series its features were computed from (puncture.peak_series for a DEM run), "
+        f"displacement counted from the trigger point. Marked on each: the peak force (dot; square for a measured "
+        f"replicate), the initial-stiffness secant over {sa * 1e3:g}–{sb * 1e3:g} mm of stroke (thick segment, its ends ticked), and "
+        f"the residual window {ra * 1e3:g}–{rb * 1e3:g} mm after the peak (shaded) with the mean force over it (dotted)."))
+    _table(sub, feature_table(curves), caption=(
+        "The curve features (plugcal.specimen.features) of each curve; a blank cell: the feature's window leaves "
+        "that curve." + (" The measured replicates' features use the config's puncture: windows, the DEM runs' own."
+                         if measured else "")))
+
+
 def screening_diagnostics(sec, cfg: dict, scr: pd.DataFrame, an: dict, path: dict, alpha: float, figures) -> None:
     """Under Table 4: the alias chains of the screening fraction, every contrast's effect
     with Lenth's PSE and margins of error (and the half-normal plot), the share of the error
@@ -592,8 +746,24 @@ def uncertainty_tables(unc: dict) -> tuple[list[str], list[tuple[pd.DataFrame, s
     return text, [(frame, caption)]
 
 
-def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
-    """Write ``reports/calibration_report.html`` from the workflow's stage outputs."""
+def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=(), other_ttest=None) -> Path:
+    """Write ``reports/calibration_report.html`` from the workflow's stage outputs.
+
+    Parameters
+    ----------
+    cfg : dict
+        The validated config.
+    inputs : dict
+        The render rule's named inputs (stage outputs and run directories).
+    out_path : path
+        The HTML file.
+    measured : sequence of :class:`~plugcal.report.figures.FeatureCurve`
+        The measured replicates with their features (:func:`plugcal.pipeline.measured_feature_curves`),
+        drawn and tabulated with the verification runs'.
+    other_ttest : path, optional
+        The other published seed's ``ttest.json`` (``report.compare_with``): the verification
+        section says what it gave.
+    """
     from ..stats.paper import load_paper_tables, paper_optimum_point
     from ..stats.quadratic import QuadraticResult
     from . import figures
@@ -794,14 +964,16 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path) -> Path:
     _table(sec, ver[["run", "block_seed", "max_force_n", "max_force_unsmoothed_n", "max_force_sampled_10hz_n"]],
            caption=f"{len(ver)} DEM runs at the optimum, each on a specimen of a new seed.")
     sec.note(verification_banner(tt, alpha))
+    if other_ttest:
+        sec.text(other_seed_sentence(read_other_seed_ttest(other_ttest, target, float(cfg["verify"]["equivalence_margin"]),
+                                                           alpha), alpha))
     pv = paper.published["verification"]
     _table(sec, pd.DataFrame([one]), caption=f"One-sample t-test against the measured {target:g} N (SPSS fields). "
                                              f"Paper: mean {pv['mean_n']:g} N, error {pv['relative_error_percent']:g} %, P = {pv['p_value']:g}.")
     for frame, caption in verification_tables(tt):
         _table(sec, frame, caption=caption)
     sec.figure(figures.verification_chart(list(ver["max_force_n"]), target), caption="Simulated replicates beside the measured mean.", width="50%")
-    verify_runs = [d for d in runs if "/verify/" in str(d)]
-    sec.figure(_png_curves(verify_runs, "Verification runs"), caption="Force–displacement curves at the optimum.")
+    curves_section(sec, [d for d in runs if "/verify/" in str(d)], measured)
 
     # ---------------------------------------------------------------- the paper's optimum
     sec = page.section("Our DEM at the paper's optimum")
