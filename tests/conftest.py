@@ -34,6 +34,14 @@ SLOW = (
     "tests/specimen/test_specimen_puncture.py::test_cli_puncture_and_error_paths",
     "tests/specimen/test_specimen_puncture.py::test_auto_step_reruns_smaller_when_the_stability_monitor_stops_it",
     "tests/specimen/test_specimen_puncture.py::test_stiffer_or_stronger_bonds_raise_the_force",
+    # compiles the packing kernel twice in fresh processes (10-14 s)
+    "tests/dem/test_dem_kernel_cache.py::test_a_second_copy_loads_the_first_copys_kernels_and_an_edited_copy_compiles_its_own",
+    # optimisation stages and multi-start searches run whole (4-14 s each)
+    "tests/stats/test_multiresponse.py::test_peak_only_stage_is_todays_bit_for_bit",
+    "tests/stats/test_multiresponse.py::test_conflicting_targets_compromise_by_importance",
+    "tests/stats/test_multiresponse.py::test_two_targets_met_together_nearest_the_centre",
+    "tests/stats/test_multiresponse.py::test_multi_response_stage",
+    "tests/stats/test_stats_cli.py::test_rsm_cli_with_target",
 )
 
 
