@@ -79,7 +79,7 @@ optimise:
   rule: center                 # D = 1 solution nearest the design centre
 
 verify:
-  replicates: 3
+  replicates: 5                # new specimens at the calibrated point (issue 22: power, TOST)
   physical_csv: null           # optional CSV of physical replicate forces [N]
   equivalence_margin: 0.05     # TOST margin relative to target_force (+-5 %)
 

@@ -151,7 +151,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      replicates: {type: integer, minimum: 2, default: 3}
+      replicates: {type: integer, minimum: 2, default: 5}
       physical_csv: {type: [string, "null"], default: null}
       # TOST equivalence margin, relative to target_force (0.05 = +-5 %)
       equivalence_margin: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
