@@ -73,6 +73,8 @@ ascent:
 bbd:
   center_points: 5
   replicate_specimens: true   # centre points 2-5 on new specimens: they give the pure error
+  specimen_analysis: blocked  # surface on the base specimen's 13 runs less its offset from the
+                              #   centre mean; pooled: all 17 in one fit (docs/statistics.md)
 
 optimise:
   starts: 60

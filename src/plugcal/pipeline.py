@@ -451,6 +451,11 @@ def bbd_design(cfg, best_json, out_csv, points_dir):
 def fit_bbd_stage(cfg, best_json, responses_csv, out_json, features_json=None):
     """Design-Expert-style quadratic fit, ANOVA and equations (Table 8, Eq. 2).
 
+    ``bbd.specimen_analysis``: ``blocked`` (default) fits the surface on the runs on the base
+    specimen, less its offset from the centre mean of all specimens, with the centre
+    point's specimen-to-specimen spread as the pure error (:mod:`plugcal.stats.specimens`);
+    ``pooled`` fits all runs as they are.
+
     With ``features_json``: also one surface per feature of ``targets.features`` other than
     the peak (whose surface is ``out_json``), ``{feature: model}``; ``{}`` for the peak alone.
     """
@@ -458,20 +463,31 @@ def fit_bbd_stage(cfg, best_json, responses_csv, out_json, features_json=None):
 
     from .specimen.features import PEAK
     from .stats.quadratic import fit_quadratic
+    from .stats.specimens import on_base_specimen, specimen_effect
 
     lv = _bbd_levels(best_json)
+    names = list(lv.names)
     data = pd.read_csv(responses_csv)
-    res = fit_quadratic(data, list(lv.names), RESPONSE, levels=lv, alpha=alpha_of(cfg))
     others = [f for f in target_features(cfg) if f != PEAK]
     for f in others:
         if f not in data or not all(math.isfinite(v) for v in data[f]):
             bad = [] if f not in data else [int(r) for r, v in zip(data["run"], data[f]) if not math.isfinite(v)]
             raise PlugcalError(f"{responses_csv}: feature {f} is undefined in run(s) {bad or 'all'} "
                                f"(a window of it leaves the simulated curve: puncture.*_window_*)")
-    models = {f: fit_quadratic(data, list(lv.names), f, levels=lv, alpha=alpha_of(cfg)) for f in others}
+    blocked = cfg["bbd"].get("specimen_analysis", "blocked") == "blocked"
+    fits = {}
+    for response in [RESPONSE, *others]:
+        effect = specimen_effect(data, names, response, int(cfg["seed"]), levels=lv) if blocked else None
+        fits[response] = fit_quadratic(
+            data if effect is None else on_base_specimen(data, effect, response), names, response,
+            levels=lv, alpha=alpha_of(cfg), external_pure_error=None if effect is None else effect.pure_error)
+        if effect is not None:
+            fits[response].specimen_effect = effect.to_dict()
+            fits[response].notes.insert(0, effect.note(response))
+    res = fits.pop(RESPONSE)
     atomic_write_json(out_json, res.to_dict())
     if features_json is not None:
-        atomic_write_json(features_json, {f: m.to_dict() for f, m in models.items()})
+        atomic_write_json(features_json, {f: m.to_dict() for f, m in fits.items()})
     return res
 
 

@@ -144,6 +144,9 @@ def block_slice():
     return cfg_slice("materials", "interactions", "block")
 
 
-def cfg_slice(*keys):
-    """Only the config keys a rule reads, so an edit elsewhere does not rerun it."""
-    return canonical({k: config[k] for k in keys})
+def cfg_slice(*keys, **subkeys):
+    """Only the config keys a rule reads, so an edit elsewhere does not rerun it: whole
+    sections by name, or some keys of a section (``bbd=["center_points"]``)."""
+    out = {k: config[k] for k in keys}
+    out.update({k: {s: config[k][s] for s in sub} for k, sub in subkeys.items()})
+    return canonical(out)

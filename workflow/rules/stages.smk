@@ -105,7 +105,8 @@ rule bbd_design:
         "logs/bbd_design.log",
     params:
         code=code_of("bbd_design"),
-        cfg=cfg_slice("factors", "bbd", "ascent", "seed"),
+        # not bbd.specimen_analysis: the analysis does not change the runs
+        cfg=cfg_slice("factors", "ascent", "seed", bbd=["center_points", "replicate_specimens"]),
     message:
         "Stage bbd: Box-Behnken design (Table 7)"
     conda:
@@ -126,7 +127,7 @@ rule fit_bbd:
         "logs/fit_bbd.log",
     params:
         code=code_of("fit_bbd"),
-        cfg=cfg_slice("screening", "targets"),
+        cfg=cfg_slice("screening", "targets", "seed", bbd=["specimen_analysis"]),
     message:
         "Stage bbd: quadratic fit and ANOVA (Table 8, Eq. 2)"
     conda:

@@ -138,6 +138,10 @@ properties:
         description: "centre points 2.. on new specimens (seed + 101..), so they measure pure error"
         type: boolean
         default: true
+      specimen_analysis:
+        description: "blocked: surface on the base specimen's runs less its offset, the centre's specimen spread as pure error; pooled: all runs in one fit"
+        enum: [blocked, pooled]
+        default: blocked
   optimise:
     type: object
     additionalProperties: false

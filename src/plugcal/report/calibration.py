@@ -125,6 +125,22 @@ def reversed_levels(levels) -> list[str]:
     return [n for n, lo, hi in zip(levels["names"], levels["low"], levels["high"]) if lo > hi]
 
 
+def specimen_table(effect: dict) -> tuple[pd.DataFrame, str]:
+    """The Box–Behnken centre point on each specimen, and the caption that says what the
+    blocked analysis made of them (``specimen_effect`` of ``model.json``)."""
+    seeds = effect["centre_seeds"]
+    frame = pd.DataFrame({"specimen seed": seeds, "centre force [N]": effect["centre_values"],
+                          "specimen": ["base: carries every other run" if s == effect["base_seed"] else "new"
+                                       for s in seeds]})
+    caption = (f"The centre point on {len(seeds)} specimens: mean {effect['centre_mean']:.4f} N, SD "
+               f"{effect['sd']:.4f} N ({effect['df']} df, the pure error of Table 8's lack-of-fit test). The "
+               f"surface is fitted on the {effect['n_base_runs']} runs on the base specimen less its offset "
+               f"{effect['offset']:+.4f} N from the mean, so it answers for the mean specimen; one centre point "
+               "per specimen gives that run leverage 1, so PRESS and predicted R² are undefined "
+               "(bbd.specimen_analysis: blocked; docs/statistics.md).")
+    return frame, caption
+
+
 def reversed_levels_note(levels) -> str:
     """One sentence for each table or figure in coded units whose levels run backwards, or ``""``."""
     rev = reversed_levels(levels)
@@ -909,6 +925,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=(), ot
     _table(sec, _paper_display(paper.table6), caption="Paper Table 6.")
     bbd = pd.read_csv(inputs["bbd"])
     _table(sec, _display(bbd, names), caption="Ours: Box–Behnken runs.")
+    if model.get("specimen_effect"):
+        _table(sec, *specimen_table(model["specimen_effect"]))
     _table(sec, paper.table7, caption="Paper Table 7.")
 
     # ---------------------------------------------------------------- Table 8

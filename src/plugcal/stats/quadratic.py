@@ -76,6 +76,12 @@ class QuadraticResult:
     alpha : float
     notes : list of str
     fit : OLSFit
+    data_coded : ndarray, shape (n, k)
+        The fitted design points (coded).
+    specimen_effect : dict or None
+        With a surface fitted on one specimen (:mod:`plugcal.stats.specimens`): the base
+        specimen's offset [response unit] removed from its runs, and the specimen-to-specimen
+        SD of the centre point that is the pure error; None for a fit of all runs as they are.
     """
 
     factors: list[str]
@@ -94,6 +100,7 @@ class QuadraticResult:
     notes: list[str]
     fit: OLSFit = field(repr=False)
     data_coded: np.ndarray = field(repr=False, default=None)
+    specimen_effect: dict | None = None
 
     @property
     def coded_coefficients(self) -> dict[tuple[int, ...], float]:
@@ -179,7 +186,7 @@ class QuadraticResult:
             # fitted object did: the coded design points, the responses, b and (X'X)^-1
             "data": {"coded": self.data_coded, "response": self.fit.y},
             "fit": {"beta": self.fit.beta, "cov_unscaled": self.fit.cov_unscaled},
-        }
+        } | ({} if self.specimen_effect is None else {"specimen_effect": self.specimen_effect})
 
     @classmethod
     def from_dict(cls, d: Mapping) -> "QuadraticResult":
@@ -216,6 +223,7 @@ class QuadraticResult:
             coded_equation=d["coded_equation"], actual_equation=d["actual_equation"],
             levels=None if d.get("levels") is None else FactorLevels.from_dict(d["levels"]),
             alpha=float(d["alpha"]), notes=list(d["notes"]), fit=fit, data_coded=x,
+            specimen_effect=d.get("specimen_effect"),
         )
 
     def summary(self) -> str:
@@ -239,6 +247,7 @@ def fit_quadratic(
     alpha: float = 0.05,
     order: str = "quadratic",
     data_units: str = "natural",
+    external_pure_error: tuple[float, int] | None = None,
 ) -> QuadraticResult:
     """Fit a full quadratic (or 2FI / linear) model in coded units, Design-Expert style.
 
@@ -256,11 +265,16 @@ def fit_quadratic(
     order : {"quadratic", "2fi", "linear"}
     data_units : {"natural", "coded"}
         With ``levels``: whether the factor columns are natural (converted) or already coded.
+    external_pure_error : (float, int), optional
+        ``(SS, df)`` of a pure error measured outside the fitted runs (the centre point on
+        several specimens, :mod:`plugcal.stats.specimens`), for data without replicated
+        points: the whole residual is then the lack of fit, tested against it.
 
     Notes
     -----
-    Without replicated design points there is no pure error: the Lack of Fit and Pure Error
-    rows are omitted and a note says so; the model is still fitted.
+    Without replicated design points (and no ``external_pure_error``) there is no pure
+    error: the Lack of Fit and Pure Error rows are omitted and a note says so; the model is
+    still fitted.
     """
     if not 0.0 < float(alpha) < 1.0:
         raise PlugcalError(f"alpha must be between 0 and 1, got {alpha}")
@@ -296,13 +310,20 @@ def fit_quadratic(
     rows.append(["Residual", fit.sse, df_r, mse, np.nan, np.nan, None])
     ss_pe, df_pe, n_distinct = pure_error(x, y)
     df_lof = df_r - df_pe
+    if external_pure_error is not None:
+        if df_pe:
+            raise PlugcalError("a pure error measured outside the fit needs data without replicated points")
+        ss_pe, df_pe = float(external_pure_error[0]), int(external_pure_error[1])
+        if df_pe < 1:
+            raise PlugcalError(f"the external pure error needs at least 1 df, got {df_pe}")
+        df_lof = df_r
     if df_pe == 0:
         notes.append("no replicated design points: no pure error, so lack of fit cannot be tested; the model is still fitted")
     elif df_lof == 0:
         notes.append("lack of fit has 0 df (as many distinct points as parameters): only pure error is shown")
         rows.append(["Pure Error", ss_pe, df_pe, ss_pe / df_pe, np.nan, np.nan, None])
     else:
-        ss_lof = fit.sse - ss_pe
+        ss_lof = fit.sse if external_pure_error is not None else fit.sse - ss_pe
         ms_lof, ms_pe = ss_lof / df_lof, ss_pe / df_pe
         if ms_pe > 0:
             fl = ms_lof / ms_pe

@@ -234,7 +234,10 @@ def bootstrap_optimum(model: QuadraticResult, target: float, chosen_coded: Seque
         if sd == "residual":
             s = float(np.sqrt(model.fit.mse))
         elif sd == "pure_error":
-            ss, df, _ = pure_error(model.data_coded, model.fit.y)
+            # a surface fitted on one specimen: the centre point's spread across specimens
+            eff = model.specimen_effect
+            ss, df, _ = (pure_error(model.data_coded, model.fit.y) if eff is None
+                         else (eff["sd"] ** 2 * eff["df"], eff["df"], None))
             if df == 0:
                 raise PlugcalError("no replicated design points: no pure-error SD to resample with")
             s = float(np.sqrt(ss / df))
