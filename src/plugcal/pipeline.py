@@ -708,8 +708,10 @@ def verify_design(cfg, optimum_json, out_csv, points_dir):
 def verify_ttest_stage(cfg, responses_csv, out_json):
     """SPSS-style one-sample t-test of the replicates against the measured force; beside it
     the TOST equivalence test at ``verify.equivalence_margin``, the power of both tests, the
-    prediction interval for the mean of as many new specimens, and (with
-    ``verify.physical_csv``) the SPSS independent-samples test with its Welch row."""
+    prediction interval for the mean of as many new specimens, (with
+    ``verify.physical_csv``) the SPSS independent-samples test with its Welch row, and (with
+    ``targets.features`` beyond the peak) each feature's tests, :func:`verify_features_stage`."""
+    from .specimen.features import PEAK
     from .stats.verification import (equivalence_test, independent_ttest, one_sample_ttest,
                                      prediction_interval_of_mean, relative_error_percent,
                                      verification_power)
@@ -728,7 +730,26 @@ def verify_ttest_stage(cfg, responses_csv, out_json):
     if phys:
         measured = pd.read_csv(phys).iloc[:, 0].to_numpy(float)
         out["independent"] = independent_ttest(sims, measured, confidence=1.0 - alpha_of(cfg)).to_dict()
+    if target_features(cfg) != [PEAK]:
+        out["features"] = verify_features_stage(cfg, data, margin, alpha)
     atomic_write_json(out_json, out)
+
+
+def verify_features_stage(cfg, data: pd.DataFrame, margin: float, alpha: float) -> dict:
+    """Each listed feature of the verification runs ``data`` against its target, and
+    against the measured replicates where ``targets.measured_curves`` gives them
+    (:func:`plugcal.stats.feature_verification.verify_features`)."""
+    from .specimen.features import PEAK
+    from .stats.feature_verification import verify_features
+
+    goals = target_goals(cfg)
+    simulated = {f: data[RESPONSE if f == PEAK else f].to_numpy(float) for f in goals}
+    paths = list((cfg.get("targets") or {}).get("measured_curves") or [])
+    measured = None
+    if paths:
+        table = measured_features(paths, cfg.get("puncture"))[0]
+        measured = {f: table[f].to_numpy(float) for f in goals}
+    return verify_features(simulated, goals, measured, margin, alpha)
 
 
 # ---------------------------------------------------------------- report

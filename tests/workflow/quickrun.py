@@ -24,13 +24,14 @@ def smk(workdir, *args, check=True):
     return done
 
 
-def copy_workflow(dest: Path) -> Path:
-    """What the workflow needs: the Snakefile, workflow/, config/ and the package's source."""
+def copy_workflow(dest: Path, source: Path = REPO) -> Path:
+    """What the workflow needs: the Snakefile, workflow/, config/ and the package's source,
+    from the checkout or from an earlier copy (``source``), not its results."""
     dest.mkdir(parents=True, exist_ok=True)
-    shutil.copy(REPO / "Snakefile", dest / "Snakefile")
-    shutil.copytree(REPO / "workflow", dest / "workflow")
-    shutil.copytree(REPO / "config", dest / "config")
-    shutil.copytree(REPO / "src" / "plugcal", dest / "src" / "plugcal",
+    shutil.copy(source / "Snakefile", dest / "Snakefile")
+    shutil.copytree(source / "workflow", dest / "workflow")
+    shutil.copytree(source / "config", dest / "config")
+    shutil.copytree(source / "src" / "plugcal", dest / "src" / "plugcal",
                     ignore=shutil.ignore_patterns("__pycache__"))
     return dest
 

@@ -18,12 +18,12 @@ import csv
 import math
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from quickrun import copy_workflow
 
 REPO = Path(__file__).resolve().parents[2]
 SLURM_TESTS = REPO / "tests" / "slurm"
@@ -41,9 +41,6 @@ QUICK_CONFIG = "config/quick.yaml"
 QUICK_CORES = "2"
 QUICK_TIMEOUT = 3600  # seconds, per snakemake call
 QUICK_RTOL = 1e-9
-# What a run needs: common.smk puts <workdir>/src on sys.path and tracks the kernel sources
-# under src/plugcal/ as inputs of the DEM jobs, so src/ is copied too.
-QUICK_COPY = ["Snakefile", "workflow", "config", "src"]
 QUICK_RESULTS_GLOB = "results/**/*.csv"
 QUICK_TARGET = "ascent"  # the Snakefile's target rule of the first two stages
 # Columns that measure the run rather than the physics (wall-clock seconds): not compared.
@@ -198,14 +195,7 @@ def test_quick_workflow_under_slurm(local_slurm, finished, tmp_path):
     """
     # The copy is of the local run's own tree (its code and config, not its results), so
     # that edits to the checkout during the session cannot make the two runs differ.
-    work = tmp_path / "slurm"
-    work.mkdir()
-    for name in QUICK_COPY:
-        src = finished / name
-        if src.is_dir():
-            shutil.copytree(src, work / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-        else:
-            shutil.copy2(src, work / name)
+    work = copy_workflow(tmp_path / "slurm", source=finished)
     args = [
         QUICK_TARGET,
         "--workflow-profile", "workflow/profiles/slurm",

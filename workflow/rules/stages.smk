@@ -181,13 +181,15 @@ rule verify_design:
 rule verify_ttest:
     input:
         responses="results/verify/responses.csv",
+        # read only when targets.features lists more than the peak (each feature's tests)
+        measured=config["targets"]["measured_curves"],
     output:
         report("results/verify/ttest.json", caption="../report/verification.rst", category="Verification"),
     log:
         "logs/verify_ttest.log",
     params:
         code=code_of("verify_ttest"),
-        cfg=cfg_slice("target_force", "verify", "screening"),
+        cfg=cfg_slice("target_force", "verify", "screening", "targets", "puncture"),
     message:
         "Stage verify: one-sample t-test"
     conda:

@@ -300,6 +300,26 @@ def verification_banner(tt: dict, alpha: float) -> str:
     return text
 
 
+def feature_verification_table(features: dict, margin: float) -> tuple[pd.DataFrame, str]:
+    """Each listed curve feature of the verification runs against its target (``ttest.json``'s
+    ``features``, :func:`plugcal.stats.feature_verification.verify_features`)."""
+    from ..specimen.features import UNITS
+
+    rows = []
+    for f, v in features.items():
+        unit = UNITS[f]
+        welch = v.get("welch") or {}
+        rows.append({"feature": f, "target": f"{v['target']:.4g} {unit}", "target from": v["source"],
+                     "runs": v["n"], "mean": f"{v['mean']:.4g} {unit}", "SD": f"{v['sd']:.3g} {unit}",
+                     "error [%]": v["relative_error_percent"], "P (t-test)": v["one_sample"]["sig_two_tailed"],
+                     "P (TOST)": v["equivalence"]["p_value"], "equivalent": v["equivalence"]["equivalent"],
+                     "P (Welch, against the measured replicates)": welch.get("sig_two_tailed")})
+    return (pd.DataFrame(rows),
+            f"Every calibrated feature at the calibrated point: the runs' mean against the feature's target "
+            f"(one-sample t-test; TOST at ±{100 * margin:g} % of the target) and, where measured curves give it, "
+            "against the measured replicates (Welch's t-test, unequal variances).")
+
+
 def verification_tables(tt: dict) -> list[tuple[pd.DataFrame, str]]:
     """``(frame, caption)`` for each verification table beside the SPSS one-sample test:
     the equivalence test, the power of both tests, the prediction interval and, with physical
@@ -990,6 +1010,8 @@ def render_calibration_report(cfg: dict, inputs: dict, out_path, measured=(), ot
                                              f"Paper: mean {pv['mean_n']:g} N, error {pv['relative_error_percent']:g} %, P = {pv['p_value']:g}.")
     for frame, caption in verification_tables(tt):
         _table(sec, frame, caption=caption)
+    if tt.get("features"):
+        _table(sec, *feature_verification_table(tt["features"], float(cfg["verify"]["equivalence_margin"])))
     sec.figure(figures.verification_chart(list(ver["max_force_n"]), target), caption="Simulated replicates beside the measured mean.", width="50%")
     curves_section(sec, [d for d in runs if "/verify/" in str(d)], measured)
 
