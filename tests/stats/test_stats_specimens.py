@@ -19,6 +19,7 @@ from plugcal import pipeline
 from plugcal.doe import box_behnken
 from plugcal.errors import PlugcalError
 from plugcal.io import to_jsonable
+from plugcal.report.calibration import specimen_table
 from plugcal.stats.quadratic import QuadraticResult, fit_quadratic
 from plugcal.stats.specimens import on_base_specimen, specimen_effect
 from plugcal.stats.uncertainty import bootstrap_optimum
@@ -138,6 +139,9 @@ def test_the_stage_on_the_published_runs_levels_the_surface_at_the_centre_mean(c
     assert blocked.fit.beta[0] == pytest.approx(runs.loc[centre, "max_force_n"].mean(), rel=1e-12)
     assert blocked.n == 13 and blocked.specimen_effect["df"] == 4
     assert blocked.notes[0].startswith("max_force_n: surface fitted on the 13 runs on the base specimen")
+    table, caption = specimen_table(blocked.specimen_effect)
+    assert list(table["specimen seed"]) == [seed] + list(runs.loc[centre, "block_seed"].iloc[1:])
+    assert f"mean {runs.loc[centre, 'max_force_n'].mean():.4f} N" in caption and "13 runs" in caption
     pooled_cfg = cfg | {"seed": seed, "bbd": {**cfg["bbd"], "specimen_analysis": "pooled"}}
     pooled = pipeline.fit_bbd_stage(pooled_cfg, pub / "best.json", pub / "bbd_responses.csv", tmp_path / "pooled.json")
     lv = pipeline._bbd_levels(pub / "best.json")

@@ -67,9 +67,9 @@ def test_specimen_seed_of_every_run():
     base = cfg["seed"]
     assert pipeline.bbd_center_runs(cfg) == [13, 14, 15, 16, 17]
     assert [pipeline.block_seed(cfg, "bbd", r) for r in (1, 12, 13, 14, 17)] == [base, base, base, base + 101, base + 104]
-    assert [pipeline.block_seed(cfg, "verify", r) for r in (1, 2, 3)] == [base + 1, base + 2, base + 3]
+    assert [pipeline.block_seed(cfg, "verify", r) for r in range(1, 6)] == [base + k for k in range(1, 6)]
     assert pipeline.block_seed(cfg, "screening", 5) == base == pipeline.block_seed(cfg, "ascent", 6)
-    assert pipeline.specimen_seeds(cfg) == sorted({base, base + 1, base + 2, base + 3} | {base + 100 + k for k in range(1, 5)})
+    assert pipeline.specimen_seeds(cfg) == sorted({base + k for k in range(6)} | {base + 100 + k for k in range(1, 5)})
     cfg["bbd"]["replicate_specimens"] = False
     assert pipeline.block_seed(cfg, "bbd", 17) == base
 

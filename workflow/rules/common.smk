@@ -145,7 +145,7 @@ def block_slice():
 
 
 def cfg_slice(*keys, **subkeys):
-    """Only the config keys a rule reads, so an edit elsewhere does not rerun it: whole
+    """Only the config keys a rule reads, so an edit elsewhere does not rerun it. Whole
     sections by name, or some keys of a section (``bbd=["center_points"]``)."""
     out = {k: config[k] for k in keys}
     out.update({k: {s: config[k][s] for s in sub} for k, sub in subkeys.items()})
