@@ -11,9 +11,9 @@ of other seeds), also how far each coefficient moves between them under each ana
 With ``--study RUN_DIR`` (a finished workflow directory: its ``results/bbd/points``,
 ``results/blocks`` and ``results/bbd/responses.csv``), it also tests the blocked analysis'
 assumption, that a specimen shifts every design point by the same force: the Box–Behnken's
-highest- and lowest-force runs and one between are run again on each new centre specimen
+highest- and lowest-force runs are run again on each new centre specimen
 (``plugcal puncture``, two at a time; kept under ``RUN_DIR/results/specimen_study``), and
-each specimen's difference from the base specimen is printed at the four points, with the
+each specimen's difference from the base specimen is printed at the three points, with the
 additive (one offset per specimen) and the proportional (one factor per specimen) model's
 residual SD.
 
@@ -62,7 +62,7 @@ def both_fits(cfg: dict, directory: Path) -> dict:
     return out
 
 
-def study(run_dir: Path, jobs: int = 2) -> tuple[pd.DataFrame, pd.Series, int]:
+def study(run_dir: Path, jobs: int = 2, config: Path | None = None) -> tuple[pd.DataFrame, pd.Series, int]:
     """The chosen edge points on every new centre specimen: force [N] per (specimen, run),
     the base specimen's forces at those runs and its seed."""
     res = pd.read_csv(run_dir / "results" / "bbd" / "responses.csv")
@@ -70,12 +70,12 @@ def study(run_dir: Path, jobs: int = 2) -> tuple[pd.DataFrame, pd.Series, int]:
     centre = coded.abs().sum(axis=1) == 0
     base = int(res.loc[~centre, "block_seed"].iloc[0])
     edges = res[~centre].sort_values("max_force_n")
-    chosen = [int(edges["run"].iloc[-1]), int(edges["run"].iloc[len(edges) // 2]), int(edges["run"].iloc[0])]
+    chosen = [int(edges["run"].iloc[-1]), int(edges["run"].iloc[0])]
     centre_run = int(res.loc[centre & (res["block_seed"] == base), "run"].iloc[0])
     new = [int(s) for s in res.loc[centre & (res["block_seed"] != base), "block_seed"]]
     out = run_dir / "results" / "specimen_study"
     plugcal = Path(sys.executable).with_name("plugcal")
-    config = run_dir / "config" / "config.yaml"
+    config = config or run_dir / "config" / "config.yaml"
 
     def one(job):
         seed, run = job
@@ -106,9 +106,11 @@ def print_study(table: pd.DataFrame, base_row: pd.Series, base: int) -> None:
     print(diff.to_string(float_format=lambda v: f"{v:+.4f}"))
     print("ratio to the base specimen:")
     print(ratio.to_string(float_format=lambda v: f"{v:.4f}"))
-    # each specimen: one offset (additive) or one factor (proportional) for all its points
-    add = diff.sub(diff.mean(axis=1), axis=0).to_numpy()
-    prop = (table - base_row * ratio.mean(axis=1).to_numpy()[:, None]).to_numpy()
+    # each specimen: one offset (additive) or one factor (proportional) for all its points,
+    # each by least squares
+    y, b = table.to_numpy(), base_row.to_numpy()[None, :]
+    add = (y - b) - (y - b).mean(axis=1, keepdims=True)
+    prop = y - b * ((y * b).sum(axis=1, keepdims=True) / (b * b).sum())
     dof = table.size - len(table)
     print(f"residual SD, one offset per specimen: {np.sqrt(np.sum(add ** 2) / dof):.4f} N; "
           f"one factor per specimen: {np.sqrt(np.sum(prop ** 2) / dof):.4f} N ({dof} df each)")
@@ -120,9 +122,10 @@ def main(argv=None) -> int:
     ap.add_argument("--config", type=Path, default=ROOT / "config" / "config.yaml")
     ap.add_argument("--study", type=Path, help="a finished workflow directory: run the specimen study there")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--study-config", type=Path, help="the run's config (default RUN_DIR/config/config.yaml)")
     args = ap.parse_args(argv)
     if args.study:
-        print_study(*study(args.study, args.jobs))
+        print_study(*study(args.study, args.jobs, args.study_config))
     cfg = yaml.safe_load(args.config.read_text())
     coefs = {}
     for directory in args.results:
