@@ -98,7 +98,8 @@ def test_eq2_and_the_p_value_come_from_the_replay(sentences, replay):
     v = replay["verification"]
     assert f"replicate SD of {v['sd_required']:.3f} N" in sentences[6]
     assert f"would give P = {v['p_with_pure_error_sd']:.2f}" in sentences[6]
-    assert f"our 3 runs give P = {read('ttest.json')['one_sample']['sig_two_tailed']:.3g}" in sentences[6]
+    tt = read("ttest.json")
+    assert f"our {len(tt['replicates'])} runs give P = {tt['one_sample']['sig_two_tailed']:.3g}" in sentences[6]
 
 
 def test_the_uncertainty_sentences_follow_the_verdicts():

@@ -51,8 +51,11 @@ def test_the_committed_reports_have_no_dead_link(driver, page):
     assert got["viewport"] == VIEWPORT[0]
 
 
-@pytest.mark.xfail(strict=True, reason="rendered before the scrolling tables (Table 3 is 1611 px); "
-                                       "refreshed at the next republish, then drop this mark")
-@pytest.mark.parametrize("page", COMMITTED, ids=lambda p: p.name)
+@pytest.mark.parametrize("page", [
+    COMMITTED[0],
+    pytest.param(COMMITTED[1], marks=pytest.mark.xfail(
+        strict=True, reason="the second seed's report was rendered before the scrolling tables (Table 3 is "
+                            "1611 px); refreshed when that seed is republished, then drop this mark")),
+], ids=lambda p: p.name)
 def test_the_committed_reports_fit_a_1280px_viewport(driver, page):
     assert_page_fits(driver, page)

@@ -46,12 +46,12 @@ def test_the_banner_gives_the_power_and_the_equivalence_result(tmp_path):
     pipeline.verify_ttest_stage(cfg, PUBLISHED / "verify_responses.csv", tmp_path / "ttest.json")
     tt = json.loads((tmp_path / "ttest.json").read_text())
     text = verification_banner(tt, 0.05)
-    # published seed: p = 0.946, t-test power 13 % against +-5 %, TOST p = 0.164, not equivalent
-    assert "does not reject equality at α = 0.05 (p = 0.946)" in text
-    assert "13 % power to detect a 5 % difference (0.232 N): not rejecting is weak evidence" in text
-    assert "does not show the mean within ±5 % of the target (p = 0.164" in text
-    assert "16 specimens would give 80 %" in text and "prediction interval" in text
+    # the published seed (5 specimens): p = 0.937, t-test power 47 % against +-5 %, TOST p = 0.0377
+    assert "does not reject equality at α = 0.05 (p = 0.937)" in text
+    assert "47 % power to detect a 5 % difference (0.232 N): not rejecting is weak evidence" in text
+    assert "shows the mean within ±5 % of the target (p = 0.0377; 90 % CI 4.425–4.825 N inside 4.401–4.865 N)" in text
+    assert "prediction interval" in text and "specimens would give 80 %" not in text  # shown: no hint needed
     # a ttest.json written before issue 22 gives the bare t-test sentence
-    old = json.loads((PUBLISHED / "ttest.json").read_text())
-    assert verification_banner(old, 0.05).endswith("(p = 0.946).")
-    assert tt["power"]["ttest_power"] == pytest.approx(0.1318, abs=1e-4)
+    old = {k: v for k, v in tt.items() if k not in ("equivalence", "power", "prediction_interval")}
+    assert verification_banner(old, 0.05).endswith("(p = 0.937).")
+    assert tt["power"]["ttest_power"] == pytest.approx(0.4688, abs=1e-4)

@@ -101,8 +101,9 @@ def test_the_optimum_from_the_loaded_model_equals_the_optimum_from_the_fit(cfg, 
 def test_a_model_written_before_round_tripping_is_refused_with_the_remedy():
     from plugcal.errors import PlugcalError
 
+    before = {k: v for k, v in read("model.json").items() if k not in ("data", "fit")}
     with pytest.raises(PlugcalError, match="snakemake -R fit_bbd"):
-        QuadraticResult.from_dict(read("model.json"))
+        QuadraticResult.from_dict(before)
 
 
 @pytest.mark.parametrize("cls, name, key", [
@@ -182,10 +183,8 @@ def test_the_verification_t_test_uses_the_configured_alpha(cfg, tmp_path):
 # ---------------------------------------------------------------- the published numbers
 def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, tmp_path):
     """Path, best step, the Box-Behnken and verification designs come out of elementwise
-    arithmetic: the same to the last digit on any machine. So does the t-test, but the
-    published file was written by a hand-coded t = (m - mu0) / (s / sqrt n), and statsmodels'
-    ``DescrStatsW.ttest_mean``, which computes it now, does the same arithmetic in another
-    order: its standard error, t, p and CI differ in the last digit (2e-16 relative)."""
+    arithmetic: the same to the last digit on any machine; so does the t-test (statsmodels'
+    ``DescrStatsW`` tests, scipy's distributions)."""
     pipeline.ascent_design(cfg, PUBLISHED / "anova.json", tmp_path / "ascent.csv", tmp_path / "a", tmp_path / "path.json")
     assert json.loads((tmp_path / "path.json").read_text()) == read("path.json")
     assert pd.read_csv(tmp_path / "ascent.csv").equals(pd.read_csv(PUBLISHED / "ascent_design.csv"))
@@ -196,12 +195,7 @@ def test_the_stages_rerun_on_the_committed_tables_give_the_published_files(cfg, 
     pipeline.verify_design(cfg, PUBLISHED / "optimum.json", tmp_path / "verify.csv", tmp_path / "v")
     assert pd.read_csv(tmp_path / "verify.csv").equals(pd.read_csv(PUBLISHED / "verify_design.csv"))
     pipeline.verify_ttest_stage(cfg, PUBLISHED / "verify_responses.csv", tmp_path / "ttest.json")
-    fresh = json.loads((tmp_path / "ttest.json").read_text())
-    # the published file predates the equivalence test, power and prediction interval (issue 22)
-    differ = _floats_differ({k: fresh[k] for k in read("ttest.json")}, read("ttest.json"))
-    assert {d[0] for d in differ} <= {f"/one_sample/{k}" for k in ("se_mean", "t", "sig_two_tailed", "ci_low", "ci_high")}
-    assert all(abs(a - b) <= 1e-14 * abs(b) for _, a, b in differ), differ
-    assert set(fresh) - set(read("ttest.json")) == {"equivalence", "power", "prediction_interval"}
+    assert json.loads((tmp_path / "ttest.json").read_text()) == read("ttest.json")
 
 
 def _floats_differ(a, b, path=""):
@@ -219,8 +213,6 @@ def recomputed(cfg, bbd_fit, optimised, tmp_path_factory):
     out = tmp_path_factory.mktemp("stages")
     pipeline.analyze_screening_stage(cfg, PUBLISHED / "screening_responses.csv", out / "anova.json", out / "p.png")
     model = json.loads(bbd_fit[1].read_text())
-    # the sections model.json gained with round-tripping; the published one predates them
-    model = {k: v for k, v in model.items() if k not in ("data", "fit")}
     return {"anova.json": json.loads((out / "anova.json").read_text()), "model.json": model,
             "optimum.json": json.loads((optimised / "optimum.json").read_text())}
 
@@ -228,11 +220,10 @@ def recomputed(cfg, bbd_fit, optimised, tmp_path_factory):
 @pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_agree_with_the_published_files(recomputed, name):
-    """The fits go through LAPACK and BLAS (statsmodels' pseudo-inverse of X; the published
-    files were written by the former solver, the inverse of X'X), whose last digits depend on
-    the solver and the CPU's kernels (the published run: an AVX-512 Xeon). Measured against
-    the published files: 5e-13 relative at most (the partial SS of a term 1e-5 of the total),
-    the chosen point 9e-15. Every non-float field equal, every float
+    """The fits go through LAPACK and BLAS (statsmodels' pseudo-inverse of X), whose last
+    digits depend on the CPU's kernels (the published run: a 2-core AMD EPYC, AVX2; the run
+    published before it, on an AVX-512 Xeon by the former solver, the inverse of X'X, agreed
+    with this code to 5e-13 relative at most). Every non-float field equal, every float
     within 1e-10 relative of the published one (a sum of squares 1e-5 of the total loses
     digits to cancellation; the optimiser's other solutions converge to ~1e-11), the chosen
     point within 1e-13."""
@@ -250,10 +241,9 @@ def test_the_least_squares_results_agree_with_the_published_files(recomputed, na
 @pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 @pytest.mark.parametrize("name", ["anova.json", "model.json", "optimum.json"])
 def test_the_least_squares_results_equal_the_published_files_to_the_last_digit(recomputed, bbd_fit, name):
-    """Where this CPU's BLAS reproduces the published coefficients bit for bit, every digit of
-    the published ANOVA, model and optimum comes out again (not before the files are
-    republished: they were fitted by the inverse of X'X, plugcal now fits by statsmodels'
-    pseudo-inverse)."""
+    """Where this CPU's BLAS reproduces the published coefficients bit for bit (the publishing
+    run's kind of machine), every digit of the published ANOVA, model and optimum comes out
+    again."""
     published_b = [c["coefficient"] for c in read("model.json")["coded_equation"]["coefficients"]]
     ours_b = [c["coefficient"] for c in recomputed["model.json"]["coded_equation"]["coefficients"]]
     if ours_b != published_b:
@@ -264,11 +254,11 @@ def test_the_least_squares_results_equal_the_published_files_to_the_last_digit(r
 
 @pytest.mark.slow  # runs the optimiser (60 starts, ~6 s each on 2 cores)
 def test_the_published_calibrated_set_at_its_printed_precision(recomputed):
-    """The README's numbers: X1 = 1.330 mm, X6 = 1.321 mm, X5 = 2303 Pa, adjusted R^2 0.989,
+    """The README's numbers: X1 = 1.330 mm, X6 = 1.321 mm, X5 = 2303 Pa, adjusted R^2 0.992,
     lack of fit p = 0.51."""
     chosen = recomputed["optimum.json"]["chosen"]["natural"]
     assert (f"{chosen['X1'] * 1e3:.3f}", f"{chosen['X6'] * 1e3:.3f}", f"{chosen['X5']:.0f}") == ("1.330", "1.321", "2303")
     model = recomputed["model.json"]
-    assert f"{model['fit_statistics']['Adjusted R-squared']:.3f}" == "0.989"
+    assert f"{model['fit_statistics']['Adjusted R-squared']:.3f}" == "0.992"
     lof = {row["Source"]: row for row in model["anova"]}["Lack of Fit"]
     assert f"{lof['p-value']:.2f}" == "0.51"

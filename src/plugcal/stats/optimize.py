@@ -56,6 +56,9 @@ class OptimizationResult:
         :meth:`QuadraticResult.prediction` at the chosen point (CI/PI).
     seed, n_starts : int
     notes : list of str
+    level_set_total : int or None
+        Points of the whole level set when ``level_set`` holds only the first of them (a
+        result loaded from :meth:`to_dict` output); None: ``level_set`` is all of it.
     """
 
     target: float
@@ -68,6 +71,7 @@ class OptimizationResult:
     seed: int
     n_starts: int
     notes: list[str]
+    level_set_total: int | None = None
 
     def to_dict(self, max_level_set: int | None = 200) -> dict:
         ls = self.level_set if max_level_set is None else self.level_set.head(max_level_set)
@@ -82,7 +86,7 @@ class OptimizationResult:
             "prediction": self.prediction,
             "solutions": self.solutions.to_dict(orient="records"),
             "level_set": ls.to_dict(orient="records"),
-            "level_set_total_points": len(self.level_set),
+            "level_set_total_points": len(self.level_set) if self.level_set_total is None else self.level_set_total,
             "notes": self.notes,
         }
 
@@ -98,7 +102,8 @@ class OptimizationResult:
         return cls(target=float(d["target"]), low=float(d["low"]), high=float(d["high"]),
                    solutions=pd.DataFrame(d["solutions"]), level_set=pd.DataFrame(d["level_set"]),
                    chosen=dict(d["chosen"]), prediction=dict(d["prediction"]), seed=int(d["seed"]),
-                   n_starts=int(d["n_starts"]), notes=list(d["notes"]))
+                   n_starts=int(d["n_starts"]), notes=list(d["notes"]),
+                   level_set_total=int(d["level_set_total_points"]))
 
     def summary(self) -> str:
         """The optimisation as text: the chosen point, its prediction and the ranked solutions."""
