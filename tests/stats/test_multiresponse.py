@@ -142,7 +142,8 @@ def _defaults():
     import yaml
 
     cfg = yaml.safe_load(open("config/config.yaml"))
-    cfg.update(seed=5, optimise={"starts": 20})
+    # the synthetic Box-Behnken has no specimens: all 17 runs in one fit
+    cfg.update(seed=5, optimise={"starts": 20}, bbd={**cfg["bbd"], "specimen_analysis": "pooled"})
     validate(cfg, "workflow/schemas/config.schema.yaml", set_default=True)
     return cfg
 
