@@ -10,10 +10,9 @@ themselves (the Welch test: the two spreads need not be equal).
 
 from __future__ import annotations
 
-import math
 from typing import Mapping, Sequence
 
-from .verification import equivalence_test, independent_ttest, one_sample_ttest, relative_error_percent
+from .verification import equivalence_test, independent_ttest, one_sample_ttest
 
 
 def verify_features(simulated: Mapping[str, Sequence[float]], goals: Mapping[str, dict],
@@ -46,17 +45,15 @@ def verify_features(simulated: Mapping[str, Sequence[float]], goals: Mapping[str
     for feature, goal in goals.items():
         values = [float(v) for v in simulated[feature]]
         target = float(goal["target"])
-        n = len(values)
-        mean = sum(values) / n
-        sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else math.nan
+        # the one-sample test carries the replicates' n, mean, SD and Eq. (1) error
+        one = one_sample_ttest(values, target, confidence=1.0 - alpha).to_dict()
         meas = None if measured is None else measured.get(feature)
         welch = None
         if meas is not None and len(meas) >= 2:
             welch = independent_ttest(values, meas, confidence=1.0 - alpha).to_dict()["equal_variances_not_assumed"]
         out[feature] = {
-            "target": target, "source": goal.get("source"), "n": n, "mean": mean, "sd": sd,
-            "relative_error_percent": relative_error_percent(target, mean),
-            "one_sample": one_sample_ttest(values, target, confidence=1.0 - alpha).to_dict(),
+            "target": target, "source": goal.get("source"), "n": one["n"], "mean": one["mean"], "sd": one["std"],
+            "relative_error_percent": one["relative_error_percent"], "one_sample": one,
             "equivalence": equivalence_test(values, target, margin, alpha).to_dict(),
             "welch": welch,
         }

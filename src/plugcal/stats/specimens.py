@@ -37,7 +37,6 @@ import pandas as pd
 from ..doe.coding import FactorLevels
 from ..errors import PlugcalError
 
-SPECIMEN_ANALYSES = ("blocked", "pooled")
 SEED_COLUMN = "block_seed"
 
 
@@ -151,4 +150,4 @@ def on_base_specimen(data: pd.DataFrame, effect: SpecimenEffect, response: str,
     return out
 
 
-__all__ = ["SPECIMEN_ANALYSES", "SpecimenEffect", "specimen_effect", "on_base_specimen"]
+__all__ = ["SpecimenEffect", "specimen_effect", "on_base_specimen"]
